@@ -9,6 +9,9 @@
 #   results/logs/{rule}/[{gripper}/]{object}.log
 #   results/benchmarks/{rule}/[{gripper}/]{object}.tsv
 #   results/report/objects.tsv                         status of every object, rejections with reasons
+#   results/dataset/split.tsv, split/{split}.txt       train / val / test by object
+#   results/dataset/{gripper}.zarr (+ .manifest.json)  the merged dataset and its artifact hashes
+#   results/dataset/stats/{gripper}/                   per-object table, summary, plots (also in --report)
 
 from snakemake.utils import min_version, validate
 
@@ -24,9 +27,16 @@ validate(config, "workflow/schemas/config.schema.yaml")
 include: "workflow/rules/common.smk"
 include: "workflow/rules/mesh.smk"
 include: "workflow/rules/grasps.smk"
+include: "workflow/rules/dataset.smk"
+
+
+report: "workflow/report/workflow.rst"
 
 
 rule all:
     input:
         "results/report/objects.tsv",
+        "results/dataset/split.tsv",
+        expand("results/dataset/{gripper}.zarr", gripper=GRIPPERS),
+        expand("results/dataset/stats/{gripper}/summary.json", gripper=GRIPPERS),
     default_target: True

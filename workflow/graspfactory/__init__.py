@@ -3,6 +3,7 @@
 Data flows one way through the stages; no module imports a later stage:
 
     objects -> mesh.repair -> mesh.decimate -> grasps.sample -> grasps.collide -> grasps.cluster
+            -> physics (decompose, evaluate) -> dataset (split, merge, stats, exchange, readers)
 
 Every stage reads and writes its artifacts through :mod:`graspfactory.store`.
 """
@@ -14,4 +15,13 @@ try:
 except PackageNotFoundError:  # running from a source tree without install
     __version__ = "0.0.0+unknown"
 
-__all__ = ["__version__"]
+
+
+def load(path):
+    """Open a merged dataset store; see :mod:`graspfactory.dataset.load`."""
+    from .dataset.load import load as _load
+
+    return _load(path)
+
+
+__all__ = ["__version__", "load"]

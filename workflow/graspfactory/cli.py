@@ -92,6 +92,58 @@ def build_parser() -> argparse.ArgumentParser:
     r = sub.add_parser("report", help="summarise every object's status (rejections with reasons)")
     r.add_argument("--out", required=True, help="TSV to write")
     r.add_argument("stores", nargs="+", help="the last store of each object (and gripper)")
+
+    sp = sub.add_parser("split", help="train / val / test by object (stable when objects are added)")
+    sp.add_argument("--manifest", required=True)
+    sp.add_argument("--out", required=True, help="split table (TSV: object_id, split, key)")
+    sp.add_argument("--lists", required=True, help="folder for train.txt, val.txt, test.txt")
+    sp.add_argument("--params", help="the config's split section as JSON")
+    sp.add_argument("--config")
+    sp.add_argument("--seed", type=int)
+
+    mg = sub.add_parser("merge", help="merge one gripper's per-object artifacts into the dataset store")
+    mg.add_argument("--manifest", required=True, help="object manifest (the objects, in order)")
+    mg.add_argument("--split", required=True, help="split table from `graspfactory split`")
+    mg.add_argument("--results", required=True, help="the workflow's results folder")
+    mg.add_argument("--gripper", required=True, help="gripper name")
+    mg.add_argument("--out", required=True, help="dataset store (*.zarr)")
+    mg.add_argument("--dataset-manifest", required=True, help="JSON listing every artifact with its sha256")
+    mg.add_argument("--params", help="the config's dataset section as JSON")
+    mg.add_argument("--full-config", help="the whole config as JSON, kept as provenance")
+    mg.add_argument("--config")
+    mg.add_argument("--seed", type=int)
+    mg.add_argument("--threads", type=int, default=1)
+
+    st = sub.add_parser("stats", help="per-object and dataset statistics and plots of a merged dataset")
+    st.add_argument("--dataset", required=True)
+    st.add_argument("--out-dir", required=True)
+    st.add_argument("--params", help="the config's stats section as JSON")
+    st.add_argument("--config")
+    st.add_argument("--seed", type=int)
+
+    mm = sub.add_parser("mesh-metrics", help="triangles, vertices, edge-length mean/std of meshes (for overlays)")
+    mm.add_argument("files", nargs="+", help="mesh files, or ACRONYM .h5 grasp files (their mesh at their scale)")
+    mm.add_argument("--scale", type=float, help="mesh units to metres (default: 1, or the ACRONYM file's)")
+    mm.add_argument("--out", required=True, help="TSV to write")
+
+    df = sub.add_parser("diff", help="which objects and grasps changed between two datasets")
+    df.add_argument("a", help="a dataset folder (results/dataset), store (*.zarr) or manifest (*.manifest.json)")
+    df.add_argument("b")
+    df.add_argument("--json", action="store_true", help="print the full comparison as JSON")
+
+    ae = sub.add_parser("acronym-export", help="write a dataset in ACRONYM's HDF5 layout (one file per object)")
+    ae.add_argument("dataset", help="dataset store (*.zarr)")
+    ae.add_argument("--out", required=True, help="folder for grasps/*.h5 and meshes/*.obj")
+    ae.add_argument("--gripper", required=True, help="gripper folder (its ACRONYM frame is in gripper.yaml)")
+    ae.add_argument("--objects", nargs="*", help="only these objects")
+    ae.add_argument("--all-grasps", action="store_true",
+                    help="also the collision-free grasps that were not simulated (labelled 0)")
+
+    ai = sub.add_parser("acronym-import", help="read ACRONYM HDF5 grasp files into a dataset store")
+    ai.add_argument("files", nargs="+", help="ACRONYM .h5 files (object/file relative to the file's parent folder)")
+    ai.add_argument("--out", required=True, help="dataset store (*.zarr)")
+    ai.add_argument("--gripper", required=True, help="gripper folder (its ACRONYM frame is in gripper.yaml)")
+    ai.add_argument("--split", help="split table; default: every object in train")
     return ap
 
 
@@ -182,6 +234,63 @@ def _dispatch(args) -> int:
         rows = write_report(args.stores, args.out)
         rejected = sum(r["status"] != "ok" for r in rows)
         print(f"{len(rows)} entries, {rejected} rejected; see {args.out}")
+        return 0
+    return _dispatch_dataset(args)
+
+
+def _dispatch_dataset(args) -> int:
+    c = args.command
+    if c == "split":
+        from .dataset.split import write_split
+        from .objects import read_manifest
+
+        params, seed = _params(args, "split")
+        ids = [e.object_id for e in read_manifest(args.manifest)]
+        counts = write_split(ids, params["fractions"], seed, args.out, args.lists)
+        print(json.dumps(counts))
+        return 0
+    if c == "merge":
+        from .dataset.merge import merge
+        from .objects import read_manifest
+
+        params, _ = _params(args, "dataset")
+        ids = [e.object_id for e in read_manifest(args.manifest)]
+        config = json.loads(args.full_config) if args.full_config else None
+        record = merge(args.results, args.gripper, ids, args.split, args.out, args.dataset_manifest, params,
+                       config, args.threads)
+        print(json.dumps(record, indent=1))
+        return 0
+    if c == "stats":
+        from .dataset.stats import run_stats
+
+        params, seed = _params(args, "stats")
+        s = run_stats(args.dataset, args.out_dir, params, seed)
+        print(json.dumps({k: s[k] for k in ("objects", "rejected", "evaluated", "successes", "success_rate")}))
+        return 0
+    if c == "mesh-metrics":
+        from .dataset.stats import METRICS, mesh_metrics_rows, write_tsv
+
+        rows = mesh_metrics_rows(args.files, args.scale)
+        write_tsv(args.out, rows, ("file",) + METRICS)
+        print(f"wrote {len(rows)} meshes to {args.out}")
+        return 0
+    if c == "diff":
+        from .dataset.diff import diff_datasets, format_diff
+
+        d = diff_datasets(args.a, args.b)
+        print(json.dumps(d, indent=1, sort_keys=True) if args.json else format_diff(d))
+        return 0 if d["identical"] else 1
+    if c == "acronym-export":
+        from .dataset.acronym import export_acronym
+
+        files = export_acronym(args.dataset, args.out, args.gripper, args.objects, args.all_grasps)
+        print(f"wrote {len(files)} ACRONYM files under {args.out}")
+        return 0
+    if c == "acronym-import":
+        from .dataset.acronym import import_acronym
+
+        record = import_acronym(args.files, args.out, args.gripper, args.split)
+        print(json.dumps(record, indent=1))
         return 0
     raise AssertionError(c)
 

@@ -219,3 +219,128 @@ def _jsonable(x: Any) -> Any:
         v = float(x)
         return None if not np.isfinite(v) else v
     return x
+
+
+# --- The merged dataset: large flat arrays, chunked about 1 MiB and sharded -----------------------
+
+#: Chunks per shard along the first axis: shards of about 16 MiB, so a random read of one object
+#: touches a ~1 MiB chunk, and a full pass reads whole shards.
+_CHUNKS_PER_SHARD = 16
+
+
+def dataset_chunks(rows: int, tail: tuple[int, ...], itemsize: int) -> tuple[tuple[int, ...], tuple[int, ...]]:
+    """(chunks, shards) for a flat array of ``rows`` rows of shape ``tail``."""
+    row_bytes = max(1, int(np.prod(tail, dtype=np.int64)) * itemsize)
+    chunk_rows = max(1, min(max(rows, 1), _CHUNK_BYTES // row_bytes))
+    shard_rows = chunk_rows * max(1, min(_CHUNKS_PER_SHARD, -(-max(rows, 1) // chunk_rows)))
+    tail = tuple(max(1, s) for s in tail)
+    return (chunk_rows,) + tail, (shard_rows,) + tail
+
+
+class FlatWriter:
+    """Write a store of flat arrays of known length by appending rows, in shard-sized writes.
+
+    Every array is declared with its final number of rows (:meth:`declare`), then filled in order
+    with :meth:`append`; rows are buffered until a whole shard can be written, so memory stays at
+    about one shard per array whatever the dataset's size. :meth:`close` checks that every array got
+    exactly its rows, writes consolidated metadata and renames the store into place (atomic, as
+    :func:`write_store`). Strings (``dtype=str``) are stored as variable-length UTF-8.
+    """
+
+    def __init__(self, path: str | os.PathLike):
+        self.target = Path(path)
+        self.target.parent.mkdir(parents=True, exist_ok=True)
+        _clean_partials(self.target)
+        self.tmp = self.target.parent / f"{self.target.name}.partial-{os.getpid()}"
+        if self.tmp.exists():
+            shutil.rmtree(self.tmp)
+        self.root = zarr.open_group(store=LocalStore(self.tmp), mode="w", zarr_format=3)
+        self._arrays: dict[str, Any] = {}
+        self._buf: dict[str, list[np.ndarray]] = {}
+        self._buffered: dict[str, int] = {}
+        self._written: dict[str, int] = {}
+
+    def declare(self, name: str, rows: int, tail: tuple[int, ...], dtype: Any, dims: tuple[str, ...],
+                units: str | None = None, attrs: dict[str, Any] | None = None) -> None:
+        if len(dims) != 1 + len(tail):
+            raise ValueError(f"array {name!r}: dims {dims} do not fit shape ({rows}, *{tail})")
+        is_str = dtype is str
+        dt = str if is_str else np.dtype(dtype)
+        chunks, shards = dataset_chunks(rows, tail, 16 if is_str else np.dtype(dtype).itemsize)
+        group = self.root
+        *parents, leaf = name.split("/")
+        for p in parents:
+            group = group.require_group(p)
+        a = dict(attrs or {})
+        if units:
+            a["units"] = units
+        kw = {} if is_str else {"shards": shards, "fill_value": 0}
+        self._arrays[name] = group.create_array(
+            leaf, shape=(rows,) + tuple(tail), dtype=dt, chunks=chunks if not is_str else (max(1, rows),) + tail,
+            compressors=[ZstdCodec(level=3)], dimension_names=list(dims), attributes=_jsonable(a), **kw)
+        self._buf[name], self._buffered[name], self._written[name] = [], 0, 0
+
+    def append(self, name: str, rows: np.ndarray) -> None:
+        arr = self._arrays[name]
+        rows = np.asarray(rows)
+        if rows.shape[1:] != arr.shape[1:]:
+            raise ValueError(f"array {name!r}: rows of shape {rows.shape[1:]}, expected {arr.shape[1:]}")
+        if len(rows) == 0:
+            return
+        self._buf[name].append(rows)
+        self._buffered[name] += len(rows)
+        step = max(1, arr.shards[0] if arr.shards else arr.shape[0])
+        if self._buffered[name] >= step:
+            self._flush(name, whole_shards_only=True)
+
+    def _flush(self, name: str, whole_shards_only: bool) -> None:
+        arr, n = self._arrays[name], self._buffered[name]
+        if n == 0:
+            return
+        step = max(1, arr.shards[0] if arr.shards else arr.shape[0])
+        take = (n // step) * step if whole_shards_only else n
+        if take == 0:
+            return
+        data = np.concatenate(self._buf[name]) if len(self._buf[name]) > 1 else self._buf[name][0]
+        start = self._written[name]
+        if start + take > arr.shape[0]:
+            raise ValueError(f"array {name!r}: more than the {arr.shape[0]} declared rows")
+        arr[start:start + take] = data[:take]
+        self._written[name] += take
+        rest = data[take:]
+        self._buf[name] = [rest] if len(rest) else []
+        self._buffered[name] = len(rest)
+
+    def close(self, meta: dict[str, Any]) -> Path:
+        for name, arr in self._arrays.items():
+            self._flush(name, whole_shards_only=False)
+            if self._written[name] != arr.shape[0]:
+                raise ValueError(f"array {name!r}: {self._written[name]} rows written, {arr.shape[0]} declared")
+        self.root.attrs[NAMESPACE] = _jsonable(meta)
+        import warnings
+
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore")  # consolidated metadata is not (yet) in the v3 spec
+            zarr.consolidate_metadata(LocalStore(self.tmp))
+        if self.target.exists():
+            shutil.rmtree(self.target)
+        os.replace(self.tmp, self.target)
+        return self.target
+
+    def abort(self) -> None:
+        shutil.rmtree(self.tmp, ignore_errors=True)
+
+
+def open_read(path: str | os.PathLike) -> "zarr.Group":
+    """A read-only group whose arrays are read lazily (slices only): for the dataset readers."""
+    import warnings
+
+    p = Path(path)
+    if not (p / "zarr.json").exists():
+        raise FileNotFoundError(f"{p}: not a Zarr store")
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        try:
+            return zarr.open_consolidated(store=LocalStore(p, read_only=True), mode="r", zarr_format=3)
+        except Exception:  # noqa: BLE001 -- a store written without consolidated metadata
+            return zarr.open_group(store=LocalStore(p, read_only=True), mode="r")

@@ -247,6 +247,55 @@ properties:
       mcts_nodes: {type: integer, minimum: 1, default: 10}
       mcts_max_depth: {type: integer, minimum: 1, default: 2}
       max_ch_vertex: {type: integer, minimum: 8, default: 64, description: "vertices per hull at most"}
+  split:
+    type: object
+    additionalProperties: false
+    default: {}
+    description: >
+      Train / val / test by object. Each object draws u in [0, 1) from its own seed (seed, object
+      id, stage "split") and the fractions cut [0, 1); an object's split never changes when others
+      are added. The defaults are the paper's 12,903 / 1,434 / 353 objects (Section 3.5).
+    properties:
+      fractions:
+        type: object
+        additionalProperties: false
+        required: [train, val, test]
+        default: {train: 0.8783525, val: 0.0976174, test: 0.0240301}
+        properties:
+          train: {type: number, minimum: 0, maximum: 1}
+          val: {type: number, minimum: 0, maximum: 1}
+          test: {type: number, minimum: 0, maximum: 1}
+  dataset:
+    type: object
+    additionalProperties: false
+    default: {}
+    description: The merged store per gripper (results/dataset/<gripper>.zarr).
+    properties:
+      collision_negatives:
+        type: boolean
+        default: true
+        description: >
+          Keep the candidates that collide with the object (negatives/*, with the colliding gripper
+          parts), apart from the physics failures. They are about 3/4 of the candidates.
+  stats:
+    type: object
+    additionalProperties: false
+    default: {}
+    description: Statistics and plots of each merged dataset (results/dataset/stats/<gripper>/).
+    properties:
+      coverage_objects:
+        type: integer
+        minimum: 1
+        default: 4
+        description: Objects drawn (seeded) for the grasp-coverage plot, as the paper's four.
+      overlay:
+        type: object
+        default: {}
+        additionalProperties: {type: string}
+        description: >
+          Other datasets' mesh metrics to overlay on the density curves: name -> TSV with columns
+          triangles, vertices, edge_length_mean, edge_length_std (metres), as written by
+          `graspfactory mesh-metrics` (e.g. from ACRONYM's files).
   evaluate:
     type: object
     additionalProperties: false

@@ -90,3 +90,18 @@ properties:
     minItems: 2
     maxItems: 2
     description: The maker's [min, max] grip force (N).
+  acronym:
+    type: object
+    additionalProperties: false
+    required: [type, gripper_from_acronym]
+    description: >
+      How ACRONYM's HDF5 files name and place this gripper (for `graspfactory acronym-export` and
+      `acronym-import`): its gripper/type and the pose of ACRONYM's gripper frame in ours. Grippers
+      without it are exported in our frame under their own name.
+    properties:
+      type: {type: string}
+      gripper_from_acronym:
+        type: array
+        minItems: 4
+        maxItems: 4
+        items: {type: array, minItems: 4, maxItems: 4, items: {type: number}}

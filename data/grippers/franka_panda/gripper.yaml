@@ -23,3 +23,8 @@ kinematics:
 mass: 0.73
 closing_force: 70.0
 force_range: [0.0, 140.0]
+# ACRONYM's Panda frame is ours: its collision mesh's hand origin is the flange face, +z approach,
+# fingers along x (README, "ACRONYM frame").
+acronym:
+  type: panda
+  gripper_from_acronym: [[1, 0, 0, 0], [0, 1, 0, 0], [0, 0, 1, 0], [0, 0, 0, 1]]

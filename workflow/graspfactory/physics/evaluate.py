@@ -32,9 +32,9 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from ..grippers import Gripper
+from .labels import FAILURES  # noqa: F401 -- re-exported
 from .scene import VIRTUAL, add_object, build_hand, new_scene, to_matrix
 
-FAILURES = ("none", "initial_collision", "no_contact", "lost", "slipped", "unstable")
 VIRTUAL_INDEX = {n: i for i, n in enumerate(VIRTUAL)}
 
 
