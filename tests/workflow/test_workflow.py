@@ -4,13 +4,16 @@ and an interrupted run."""
 from __future__ import annotations
 
 import hashlib
+import json
 import os
+import shutil
 import signal
 import subprocess
 import sys
 import time
 from pathlib import Path
 
+import numpy as np
 import pytest
 import yaml
 
@@ -29,11 +32,11 @@ def run(args, cwd, check=True, **kw):
     return p
 
 
-def tiny_workdir(path: Path) -> Path:
+def tiny_workdir(path: Path, objects: list[str] = TINY) -> Path:
     """A working directory with a 3-object manifest (one of them rejected by repair) and a small config."""
     path.mkdir(parents=True, exist_ok=True)
     rows = ["object_id\tpath\tsha256\tunits\tsource\tlicense"]
-    for oid in TINY:
+    for oid in objects:
         f = REPO / "data" / "objects" / f"{oid}.stl"
         rows.append(f"{oid}\t{f}\t{file_sha256(f)}\tmm\tgraspfactory\tCC0-1.0")
     bad = require_validation("thingi10k-defects", "holes", "42722.stl")  # repair changes it too much
@@ -41,7 +44,7 @@ def tiny_workdir(path: Path) -> Path:
     (path / "objects.tsv").write_text("\n".join(rows) + "\n")
     cfg = {
         "seed": 3,
-        "manifest": str(path / "objects.tsv"),
+        "manifest": "objects.tsv",  # relative: the config (kept in the dataset) is the same in every directory
         "gripper_dir": str(REPO / "data" / "grippers"),
         "repair": {"resolution": 20000},
         "sample": {"points": 120},
@@ -57,7 +60,7 @@ def artifact_digests(workdir: Path) -> dict[str, str]:
     """sha256 of every file of every artifact (stores and the report). Recordings (.rrd) are not
     byte-reproducible (rerun writes its own ids and times) and are compared by existence only."""
     out = {}
-    for sub in ("results/objects", "results/grasps", "results/report"):
+    for sub in ("results/objects", "results/grasps", "results/report", "results/dataset"):
         for p in sorted((workdir / sub).rglob("*")):
             if p.suffix == ".rrd":
                 out[str(p.relative_to(workdir))] = "recording"
@@ -73,19 +76,21 @@ def first_run(tmp_path_factory):
     return wd, artifact_digests(wd)
 
 
-def test_lint_and_default_dry_run_plans_every_stage():
+def test_lint_and_default_dry_run_plans_every_stage(tmp_path):
     p = run(["--lint"], REPO)
     assert "good condition" in p.stdout + p.stderr
-    p = run(["-n", "--quiet", "rules", "--cores", "2", "--directory", str(REPO)], REPO)
+    # the default objects, planned from an empty directory: every job of every stage
+    (tmp_path / "config.yaml").write_text(yaml.safe_dump({
+        "manifest": str(REPO / "data/objects/manifest.tsv"), "gripper_dir": str(REPO / "data/grippers")}))
+    p = run(["-n", "--quiet", "rules", "--cores", "2", "--directory", str(tmp_path)], tmp_path)
     text = p.stdout + p.stderr
     n_obj, n_grip = 13, 2
     for rule, count in [("import_object", n_obj), ("repair", n_obj), ("decimate", n_obj),
                         ("sample", n_obj * n_grip), ("collide", n_obj * n_grip),
                         ("cluster", n_obj * n_grip), ("decompose", n_obj), ("evaluate", n_obj * n_grip),
-                        ("report", 1)]:
+                        ("report", 1), ("split", 1), ("merge", n_grip), ("stats", n_grip)]:
         line = next((ln for ln in text.splitlines() if ln.split()[:1] == [rule]), None)
-        if line is not None:  # absent when already done in this checkout's results/
-            assert int(line.split()[1]) == count, line
+        assert line is not None and int(line.split()[1]) == count, (rule, line)
 
 
 def test_full_run_reports_every_object_and_the_rejection(first_run):
@@ -110,11 +115,52 @@ def test_full_run_reports_every_object_and_the_rejection(first_run):
     assert (wd / "results/benchmarks/repair/kingpin_nut.tsv").exists()
 
 
+def test_dataset_store_split_stats_and_report(first_run, tmp_path):
+    wd, _ = first_run
+    import graspfactory
+
+    for g in ("franka_panda", "robotiq_2f85"):
+        ds = graspfactory.load(wd / f"results/dataset/{g}.zarr")
+        ds.check()
+        assert ds.object_ids == ["kingpin_nut", "axle_nut"] and ds.gripper == g
+        for oid in ds.object_ids:
+            o = ds.object(oid)
+            cf = read_meta(wd / f"results/grasps/{g}/{oid}/collision_free.zarr")["record"]
+            assert len(o.poses) == cf["collision_free"] and len(o.negatives["width"]) == cf["dropped"]
+            assert o.evaluated.sum() == 4 and len(np.unique(o.grasps["cluster"])) == o.grasps["representative"].sum()
+            assert o.mesh().is_watertight and o.info["mass"] > 0
+        assert [r["object_id"] for r in ds.meta["record"]["rejected"]] == ["holey"]
+        summary = json.loads((wd / f"results/dataset/stats/{g}/summary.json").read_text())
+        assert summary["objects"] == 2 and summary["rejected_by_stage"] == {"repair": 1}
+        assert summary["evaluated"] == 8
+        assert (wd / f"results/dataset/stats/{g}/mesh_metrics.png").stat().st_size > 0
+    lists = {s: (wd / f"results/dataset/split/{s}.txt").read_text().split() for s in ("train", "val", "test")}
+    assert sorted(sum(lists.values(), [])) == sorted(TINY + ["holey"])
+    report = tmp_path / "report.html"
+    run(["--report", str(report)], wd)
+    html = report.read_text(errors="replace")
+    assert "mesh_metrics.png" in html and "coverage.png" in html
+
+
 def test_second_run_in_a_fresh_directory_is_byte_identical(first_run, tmp_path):
+    """Built in two steps (one object first, then the other joins): the same bytes as in one go, and
+    the object that joined is the only change to the dataset."""
     wd, digests = first_run
-    wd2 = tiny_workdir(tmp_path / "b")
+    wd2 = tiny_workdir(tmp_path / "b", [o for o in TINY if o != "axle_nut"])
     run(["--cores", "1"], wd2)  # other core count, other order
+    shutil.copytree(wd2 / "results/dataset", tmp_path / "before")
+    tiny_workdir(tmp_path / "b")
+    run(["--cores", "1"], wd2)
     assert artifact_digests(wd2) == digests
+    from graspfactory.dataset.diff import diff_datasets
+
+    d = diff_datasets(tmp_path / "before", wd2 / "results/dataset")
+    for g in ("franka_panda", "robotiq_2f85"):
+        assert d["grippers"][g]["objects_added"] == ["axle_nut"], d
+        assert not d["grippers"][g]["objects_changed"] and d["grippers"][g]["unchanged"] == 1
+    before = (tmp_path / "before/split.tsv").read_text().splitlines()
+    after = (wd2 / "results/dataset/split.tsv").read_text().splitlines()
+    assert set(before) <= set(after)  # no object's split changed
 
 
 def test_one_object_one_stage_rebuild_is_identical(first_run):

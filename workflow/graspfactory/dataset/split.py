@@ -63,3 +63,6 @@ def write_split(object_ids: list[str], fractions: dict[str, float], config_seed:
         os.replace(t, lists_dir / f"{s}.txt")
     os.replace(tmp, table)
     return counts
+
+#: The paper's proportions as fractions (the config's defaults).
+PAPER_FRACTIONS = {s: n / sum(PAPER_COUNTS.values()) for s, n in PAPER_COUNTS.items()}

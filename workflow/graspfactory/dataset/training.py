@@ -20,6 +20,10 @@ from .. import seeds
 from .load import Dataset, ObjectData
 
 
+#: The arrays an item needs (the reader skips the others).
+FIELDS = ["grasps/object_from_gripper", "grasps/success", "grasps/evaluated", "grasps/width"]
+
+
 def sample_surface(vertices: np.ndarray, faces: np.ndarray, n: int, rng: np.random.Generator) -> np.ndarray:
     """(n, 3) points uniform on the surface (area-weighted faces, uniform barycentric coordinates)."""
     tri = vertices[faces]
@@ -90,6 +94,6 @@ class GraspDataset(_TorchDataset):
 
         if self._ds is None:
             self._ds = Dataset(self.path)
-        item = sample_item(self._ds.object(self.object_ids[i]), self.n_points, self.n_grasps,
+        item = sample_item(self._ds.object(self.object_ids[i], FIELDS), self.n_points, self.n_grasps,
                            self.successful_only, self.seed, self.epoch)
         return {k: (torch.from_numpy(v) if isinstance(v, np.ndarray) else v) for k, v in item.items()}
