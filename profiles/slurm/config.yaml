@@ -15,10 +15,12 @@ default-resources:
 # Heavier stages: evaluation gets 8 cores per job (worker processes, one scene per grasp).
 set-threads:
   evaluate: 8
+  merge: 8
 set-resources:
   decompose: {mem_mb: 4000, runtime: 60}
   cluster: {mem_mb: 8000, runtime: 30}
   evaluate: {mem_mb: 8000, runtime: 240, cpus_per_task: 8}
+  merge: {mem_mb: 16000, runtime: 600, cpus_per_task: 8}   # one job per gripper, reads every object
 # One job per object for the light per-object stages, instead of 7 tiny jobs per object and
 # gripper: the mesh stages and the grasp stages of one object (both grippers) run as one group
 # job, and 20 objects go into one submission.

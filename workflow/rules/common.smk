@@ -18,8 +18,12 @@ def section_json(section):
     return json.dumps(config[section], sort_keys=True)
 
 
-def gripper_dir(wildcards):
-    return os.path.join(config["gripper_dir"], wildcards.gripper)
+def object_source(wildcards):
+    """The object's mesh file, relative to the working directory when it lies inside it, so that a
+    storage plugin (the Kubernetes profile) maps it under its prefix like every other file."""
+    path = OBJECTS[wildcards.object].path
+    rel = os.path.relpath(path)
+    return path if rel.startswith("..") else rel
 
 
 def gripper_spec(wildcards):

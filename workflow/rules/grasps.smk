@@ -11,7 +11,6 @@ rule sample:
     params:
         p=section_json("sample"),
         seed=config["seed"],
-        gripper=gripper_dir,
         version=GF_VERSION,
     log:
         "results/logs/sample/{gripper}/{object}.log",
@@ -24,7 +23,7 @@ rule sample:
         runtime=10,
     shell:
         "graspfactory sample --repaired {input.repaired:q} --decimated {input.decimated:q} "
-        "--gripper {params.gripper:q} --object {wildcards.object} --out {output:q} "
+        "--gripper {input.spec:q} --object {wildcards.object} --out {output:q} "
         "--params {params.p:q} --seed {params.seed} > {log:q} 2>&1"
 
 
@@ -38,7 +37,6 @@ rule collide:
     params:
         p=section_json("collide"),
         seed=config["seed"],
-        gripper=gripper_dir,
         version=GF_VERSION,
     log:
         "results/logs/collide/{gripper}/{object}.log",
@@ -51,7 +49,7 @@ rule collide:
         runtime=15,
     shell:
         "graspfactory collide --candidates {input.candidates:q} --mesh {input.mesh:q} "
-        "--gripper {params.gripper:q} --object {wildcards.object} --out {output:q} "
+        "--gripper {input.spec:q} --object {wildcards.object} --out {output:q} "
         "--params {params.p:q} --seed {params.seed} > {log:q} 2>&1"
 
 
@@ -64,7 +62,6 @@ rule cluster:
     params:
         p=section_json("cluster"),
         seed=config["seed"],
-        gripper=gripper_dir,
         version=GF_VERSION,
     log:
         "results/logs/cluster/{gripper}/{object}.log",
@@ -76,7 +73,7 @@ rule cluster:
         mem_mb=4000,
         runtime=15,
     shell:
-        "graspfactory cluster --grasps {input.grasps:q} --gripper {params.gripper:q} "
+        "graspfactory cluster --grasps {input.grasps:q} --gripper {input.spec:q} "
         "--object {wildcards.object} --out {output:q} --params {params.p:q} --seed {params.seed} > {log:q} 2>&1"
 
 
@@ -132,7 +129,6 @@ rule evaluate:
     params:
         p=section_json("evaluate"),
         seed=config["seed"],
-        gripper=gripper_dir,
         version=GF_VERSION,
     threads: 2
     log:
@@ -146,5 +142,5 @@ rule evaluate:
         runtime=120,
     shell:
         "graspfactory evaluate --clusters {input.clusters:q} --grasps {input.grasps:q} --convex {input.convex:q} "
-        "--mesh {input.mesh:q} --gripper {params.gripper:q} --object {wildcards.object} --out {output.store:q} "
+        "--mesh {input.mesh:q} --gripper {input.spec:q} --object {wildcards.object} --out {output.store:q} "
         "--recording {output.recording:q} --threads {threads} --params {params.p:q} --seed {params.seed} > {log:q} 2>&1"

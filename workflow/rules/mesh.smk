@@ -4,7 +4,7 @@
 rule import_object:
     input:
         manifest=config["manifest"],
-        mesh=lambda w: str(OBJECTS[w.object].path),
+        mesh=object_source,
     output:
         directory("results/objects/{object}/import.zarr"),
     params:
