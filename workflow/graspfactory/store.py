@@ -112,7 +112,7 @@ def write_store(path: str | os.PathLike, arrays: dict[str, Array], meta: dict[st
     _clean_partials(target)
     tmp = target.parent / f"{target.name}.partial-{os.getpid()}"
     root = zarr.open_group(store=LocalStore(tmp), mode="w", zarr_format=3)
-    root.attrs[NAMESPACE] = _jsonable(meta)
+    root.attrs[NAMESPACE] = jsonable(meta)
     for name in sorted(arrays):
         spec = arrays[name]
         data = np.ascontiguousarray(spec.data)
@@ -132,7 +132,7 @@ def write_store(path: str | os.PathLike, arrays: dict[str, Array], meta: dict[st
             chunks=_chunks(data.shape, data.dtype.itemsize),
             compressors=[ZstdCodec(level=3)],
             dimension_names=list(spec.dims),
-            attributes=_jsonable(attrs),
+            attributes=jsonable(attrs),
             fill_value=0,
         )
         if data.size:
@@ -203,14 +203,14 @@ def provenance(
     }
 
 
-def _jsonable(x: Any) -> Any:
+def jsonable(x: Any) -> Any:
     """Plain JSON types (numpy scalars and arrays converted; NaN kept out)."""
     if isinstance(x, dict):
-        return {str(k): _jsonable(v) for k, v in x.items()}
+        return {str(k): jsonable(v) for k, v in x.items()}
     if isinstance(x, (list, tuple)):
-        return [_jsonable(v) for v in x]
+        return [jsonable(v) for v in x]
     if isinstance(x, np.ndarray):
-        return _jsonable(x.tolist())
+        return jsonable(x.tolist())
     if isinstance(x, np.bool_):
         return bool(x)
     if isinstance(x, np.integer):
@@ -277,7 +277,7 @@ class FlatWriter:
         kw = {} if is_str else {"shards": shards, "fill_value": 0}
         self._arrays[name] = group.create_array(
             leaf, shape=(rows,) + tuple(tail), dtype=dt, chunks=chunks if not is_str else (max(1, rows),) + tail,
-            compressors=[ZstdCodec(level=3)], dimension_names=list(dims), attributes=_jsonable(a), **kw)
+            compressors=[ZstdCodec(level=3)], dimension_names=list(dims), attributes=jsonable(a), **kw)
         self._buf[name], self._buffered[name], self._written[name] = [], 0, 0
 
     def append(self, name: str, rows: np.ndarray) -> None:
@@ -316,7 +316,7 @@ class FlatWriter:
             self._flush(name, whole_shards_only=False)
             if self._written[name] != arr.shape[0]:
                 raise ValueError(f"array {name!r}: {self._written[name]} rows written, {arr.shape[0]} declared")
-        self.root.attrs[NAMESPACE] = _jsonable(meta)
+        self.root.attrs[NAMESPACE] = jsonable(meta)
         import warnings
 
         with warnings.catch_warnings():

@@ -24,7 +24,7 @@ from typing import Any
 import numpy as np
 
 from .. import __version__
-from ..store import FlatWriter, lib_versions, read_arrays, read_meta, store_digest
+from ..store import FlatWriter, jsonable, lib_versions, read_arrays, read_meta, store_digest
 from .layout import (ARTIFACTS, FAILURE_VALUES, NOT_EVALUATED, OBJECT_FIELDS, QUALITY_UNITS, RAGGED, SPLITS,
                      Field)
 
@@ -51,7 +51,7 @@ class ObjectRows:
             a = np.ascontiguousarray(self.ragged.get(name, self.extra.get(name)))
             h.update(f"{name}|{a.dtype.str}|{a.shape}|".encode())
             h.update(a.tobytes())
-        h.update(json.dumps(_plain(self.info), sort_keys=True).encode())
+        h.update(json.dumps(jsonable(self.info), sort_keys=True).encode())
         return h.hexdigest()
 
 
@@ -305,17 +305,5 @@ def _write_json(path: str | os.PathLike, data: Any) -> None:
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
     tmp = path.with_name(f"{path.name}.partial-{os.getpid()}")
-    tmp.write_text(json.dumps(_plain(data), indent=1, sort_keys=True) + "\n")
+    tmp.write_text(json.dumps(jsonable(data), indent=1, sort_keys=True) + "\n")
     os.replace(tmp, path)
-
-
-def _plain(x: Any) -> Any:
-    if isinstance(x, dict):
-        return {str(k): _plain(v) for k, v in x.items()}
-    if isinstance(x, (list, tuple)):
-        return [_plain(v) for v in x]
-    if isinstance(x, np.ndarray):
-        return _plain(x.tolist())
-    if isinstance(x, np.generic):
-        return x.item()
-    return x
