@@ -76,6 +76,7 @@ class Dataset:
         self.gripper: str = self.meta.get("gripper") or ""
         self.ends = {e: np.asarray(self._g[f"meta/{e}"][...], np.int64) for e in RAGGED}
         self._objects = {k: np.asarray(a[...]) for k, a in self._g["objects"].arrays()}
+        self._artifact_names = list(self._g["objects/artifact_sha256"].attrs.get("artifacts", []))
         self.object_ids: list[str] = [str(s) for s in self._objects["object_id"]]
         self._index = {o: i for i, o in enumerate(self.object_ids)}
         if len(self._index) != len(self.object_ids):
@@ -176,8 +177,7 @@ class Dataset:
         for k, v in self._objects.items():
             x = v[i]
             if k == "artifact_sha256":
-                names = self._g["objects/artifact_sha256"].attrs["artifacts"]
-                info[k] = {a: str(d) for a, d in zip(names, x)}
+                info[k] = {a: str(d) for a, d in zip(self._artifact_names, x)}
             elif isinstance(x, np.ndarray):
                 info[k] = x
             elif isinstance(x, np.generic):

@@ -220,11 +220,7 @@ def write_dataset(out: str | os.PathLike, entries: list[tuple[str, dict[str, int
                       {"description": f"exclusive cumulative ends of each object's rows in {sorted(RAGGED[e])}"})
             w.append(f"meta/{e}", ends[e])
         for k, f in OBJECT_FIELDS.items():
-            data = np.array(table[k], dtype=object if f.dtype is str else f.dtype) if n else \
-                np.zeros((0,) + f.tail, dtype=object if f.dtype is str else f.dtype)
-            if f.dtype is str:
-                data = data.astype(str) if n else np.zeros(0, dtype=str)
-            data = data.reshape((n,) + f.tail)
+            data = np.array(table[k] if n else [], dtype=f.dtype).reshape((n,) + f.tail)
             w.declare(f"objects/{k}", n, f.tail, f.dtype, f.dims, f.units, {"description": f.description})
             w.append(f"objects/{k}", data)
         w.declare("objects/artifact_sha256", n, (len(ARTIFACTS),), str, ("object", "artifact"), None,
