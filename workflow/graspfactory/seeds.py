@@ -20,6 +20,8 @@ STAGE_IDS = {
     "cluster": 6,
     "evaluate": 7,
     "split": 8,
+    "stats": 9,
+    "training": 10,
 }
 
 

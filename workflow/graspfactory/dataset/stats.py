@@ -180,7 +180,7 @@ def coverage_objects(ds: Dataset, k: int, config_seed: int) -> list[str]:
     with_success = [o for o, s in zip(ds.object_ids, ds.objects["successes"]) if s > 0]
     if len(with_success) <= k:
         return with_success
-    rng = seeds.rng_for(config_seed, ds.gripper or "dataset", "split", "coverage")
+    rng = seeds.rng_for(config_seed, ds.gripper or "dataset", "stats", "coverage")
     return sorted(rng.choice(with_success, size=k, replace=False).tolist())
 
 

@@ -45,7 +45,7 @@ def write_object(results: str | os.PathLike, gripper: str, object_id: str, n_gra
     mrec = {"faces": len(mesh.faces), "vertices": len(mesh.vertices), "volume_m3": float(mesh.volume),
             "edge_length_mean": float(edges.mean()), "edge_length_std": float(edges.std())}
 
-    def meta(stage, record, status="ok"):
+    def meta(stage, record):
         return provenance(stage=stage, object_id=object_id, params={}, inputs={}, gripper=gripper, record=record)
 
     write_store(p["import"], {}, meta("import", {**mrec, "scale_to_m": 0.001, "units": "mm",

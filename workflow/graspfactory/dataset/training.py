@@ -41,7 +41,7 @@ def sample_surface(vertices: np.ndarray, faces: np.ndarray, n: int, rng: np.rand
 def sample_item(obj: ObjectData, n_points: int, n_grasps: int, successful_only: bool, seed: int,
                 epoch: int = 0) -> dict[str, Any]:
     """One training item of ``obj`` (numpy); grasps drawn with replacement when there are fewer."""
-    rng = seeds.rng_for(seed, obj.object_id, "split", "training", str(epoch))
+    rng = seeds.rng_for(seed, obj.object_id, "training", str(epoch))
     points = sample_surface(obj.vertices, obj.faces, n_points, rng)
     pool = np.flatnonzero(obj.success if successful_only else obj.evaluated)
     if len(pool) == 0:
