@@ -14,6 +14,8 @@ rule split:
         version=GF_VERSION,
     log:
         "results/logs/split/split.log",
+    benchmark:
+        "results/benchmarks/split/split.tsv"
     conda:
         "../../envs/graspfactory.yaml"
     resources:
@@ -73,6 +75,8 @@ rule stats:
         version=GF_VERSION,
     log:
         "results/logs/stats/{gripper}.log",
+    benchmark:
+        "results/benchmarks/stats/{gripper}.tsv"
     conda:
         "../../envs/graspfactory.yaml"
     resources:

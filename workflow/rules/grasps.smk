@@ -84,6 +84,8 @@ rule report:
         "results/report/objects.tsv",
     log:
         "results/logs/report/report.log",
+    benchmark:
+        "results/benchmarks/report/report.tsv"
     conda:
         "../../envs/graspfactory.yaml"
     resources:
