@@ -182,8 +182,8 @@ class Dataset:
                 info[k] = x
             elif isinstance(x, np.generic):
                 info[k] = x.item()
-            else:
-                info[k] = str(x) if isinstance(x, str) else x
+            else:  # a string of a StringDType array is already a str
+                info[k] = x
         grasps = {k.split("/", 1)[1]: v for k, v in parts.items() if k.startswith("grasps/")}
         negatives = {k.split("/", 1)[1]: v for k, v in parts.items() if k.startswith("negatives/")}
         return ObjectData(self.object_ids[i], i, info, grasps, negatives, parts["mesh/vertices"],
@@ -197,18 +197,13 @@ class Dataset:
                 raise ValueError(f"{self.path}: meta/{e} has {len(ends)} entries for {len(self.object_ids)} objects")
             if len(ends) and (np.any(np.diff(ends) < 0) or ends[0] < 0):
                 raise ValueError(f"{self.path}: meta/{e} is not non-decreasing")
+        counts = {e: np.diff(self.ends[e], prepend=0) for e in RAGGED}
+        owner = {e: np.repeat(np.arange(len(c), dtype=np.int32), c) for e, c in counts.items()}
         for group, e in (("grasps", "object_ends"), ("negatives", "negative_ends")):
-            idx = np.asarray(self._arrays[f"{group}/object_index"][...])
-            counts = np.diff(np.concatenate([[0], self.ends[e]]))
-            if not np.array_equal(idx, np.repeat(np.arange(len(counts), dtype=np.int32), counts)):
+            if not np.array_equal(np.asarray(self._arrays[f"{group}/object_index"][...]), owner[e]):
                 raise ValueError(f"{self.path}: {group}/object_index disagrees with meta/{e}")
-        faces_ok = True
-        for k in range(len(self.object_ids)):
-            f = np.asarray(self._arrays["mesh/faces"][self.rows(k, "face_ends")])
-            nv = self.rows(k, "vertex_ends")
-            if f.size and (f.min() < 0 or f.max() >= nv.stop - nv.start):
-                faces_ok = False
-        if not faces_ok:
+        faces = np.asarray(self._arrays["mesh/faces"][...])
+        if faces.size and (faces.min() < 0 or np.any(faces.max(axis=1) >= counts["vertex_ends"][owner["face_ends"]])):
             raise ValueError(f"{self.path}: a mesh face indexes a vertex outside its object")
         for s in self._objects["split"]:
             if s not in SPLITS:
