@@ -27,6 +27,7 @@ deeper than ``max_penetration``) is labelled ``unstable``, never success.
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -115,13 +116,13 @@ def simulate(obj: ObjectModel, gripper: Gripper, object_from_gripper: np.ndarray
     W_o = W_g @ np.linalg.inv(object_from_gripper)
     scene = new_scene(params)
     body = add_object(scene, obj.hulls, W_o, obj.mass, obj.volume, params)
+    moves, move_phase = hand_schedule(protocol["phases"], dt)
     hand = build_hand(scene, gripper, W_g, open_width, params)
-    finger_groups = _finger_groups(hand)
+    finger_of = _finger_index(hand)
     closed_target = -0.01 if hand.kind == "prismatic" else gripper.spec["kinematics"]["q_max"] + 0.2
     start_targets = [float(j.get_drive_target()[0]) for j in hand.fingers]
     n_close = max(1, int(round(params["close_time"] / dt)))
     n_settle = max(1, int(round(params["settle_time"] / dt)))
-    moves, move_phase = hand_schedule(protocol["phases"], dt)
     n_total = n_close + n_settle + len(moves)
     every = max(1, int(params["check_every"]))
     criterion = protocol["success"]
@@ -143,6 +144,9 @@ def simulate(obj: ObjectModel, gripper: Gripper, object_from_gripper: np.ndarray
         out.failure, out.failure_phase, out.failure_time = kind, int(phase), step * dt
         return out
 
+    ent = body.entity
+    # per move step, only the virtual joints whose target changes are set (the others keep theirs)
+    moving = [(hand.virtual[name], k) for k, name in enumerate(VIRTUAL) if np.any(moves[:, k] != 0)]
     for step in range(n_total):
         if step < n_close:
             phase = 0
@@ -156,23 +160,24 @@ def simulate(obj: ObjectModel, gripper: Gripper, object_from_gripper: np.ndarray
         else:
             i = step - n_close - n_settle
             phase = int(move_phase[i])
-            for name, v in zip(VIRTUAL, moves[i]):
-                hand.virtual[name].set_drive_target(float(v))
+            for j, k in moving:
+                j.set_drive_target(float(moves[i, k]))
         scene.step()
-        pose = body.entity.pose
-        p, q = np.asarray(pose.p, dtype=np.float64), np.asarray(pose.q, dtype=np.float64)
-        v = np.asarray(body.get_linear_velocity(), dtype=np.float64)
-        w = np.asarray(body.get_angular_velocity(), dtype=np.float64)
+        pose = ent.pose
+        p, q = pose.p, pose.q
+        v = body.linear_velocity
+        w = body.angular_velocity
+        speed = math.sqrt(float(v[0]) ** 2 + float(v[1]) ** 2 + float(v[2]) ** 2)
+        spin = math.sqrt(float(w[0]) ** 2 + float(w[1]) ** 2 + float(w[2]) ** 2)
         if keep_trajectory:
-            traj["object"].append(np.concatenate([p, q]))
+            traj["object"].append(np.concatenate([p, q]).astype(np.float64))
             traj["links"].append(np.stack([np.concatenate([hand.links[n].entity.pose.p, hand.links[n].entity.pose.q])
-                                           for n in shown]))
+                                           for n in shown]).astype(np.float64))
             traj["phase"].append(phase)
             traj["time"].append((step + 1) * dt)
-        if not (np.all(np.isfinite(p)) and np.all(np.isfinite(q)) and np.all(np.isfinite(v))) or \
-                np.linalg.norm(v) > params["max_speed"]:
+        # a non-finite position, orientation or velocity makes the sum non-finite
+        if not math.isfinite(float(p.sum()) + float(q.sum()) + speed + spin) or speed > params["max_speed"]:
             return _finish(fail("unstable", phase, step), traj, keep_trajectory)
-        speed, spin = float(np.linalg.norm(v)), float(np.linalg.norm(w))
         if phase == 0:
             out.motion_closing_linear += speed * dt
             out.motion_closing_angular += spin * dt
@@ -181,7 +186,7 @@ def simulate(obj: ObjectModel, gripper: Gripper, object_from_gripper: np.ndarray
             out.motion_perturb_angular += spin * dt
         if step % every and step not in (0, n_close - 1, n_total - 1):
             continue
-        touching, force, deepest = _contacts(scene, finger_groups, dt)
+        touching, force, deepest = _contacts(scene, finger_of, dt)
         if keep_trajectory:
             traj["force"].append((step * dt, force))
         if deepest < -params["max_penetration"]:
@@ -207,7 +212,7 @@ def simulate(obj: ObjectModel, gripper: Gripper, object_from_gripper: np.ndarray
                     return _finish(fail("lost", phase, apart_since), traj, keep_trajectory, palm, body,
                                    palm_from_object_closed, forces)
     if criterion == "between_at_end":
-        touching, _, _ = _contacts(scene, finger_groups, dt)
+        touching, _, _ = _contacts(scene, finger_of, dt)
         if not all(touching) and not _between(hand, body, gripper):
             return _finish(fail("lost", phase, n_total - 1), traj, keep_trajectory, palm, body,
                            palm_from_object_closed, forces)
@@ -232,35 +237,42 @@ def _finish(out, traj, keep, palm=None, body=None, palm_from_object_closed=None,
     return out
 
 
-def _finger_groups(hand) -> list[set[str]]:
-    """Entity names of the links that count as each finger (left, right)."""
-    groups = []
-    for side in ("left", "right"):
-        groups.append({n for n in hand.links if n.startswith(side) and not n.endswith("driver")})
-    return groups
+def _finger_index(hand) -> dict[str, int]:
+    """Entity name -> finger (0 left, 1 right) for the links that count as each finger."""
+    return {n: k for k, side in enumerate(("left", "right")) for n in hand.links
+            if n.startswith(side) and not n.endswith("driver")}
 
 
-def _contacts(scene, finger_groups, dt) -> tuple[list[bool], float, float]:
-    """Which fingers touch the object, the total normal force on the object from the fingers,
-    and the deepest separation (negative = penetration) of any contact with the object."""
-    touching = [False] * len(finger_groups)
-    force, deepest = 0.0, np.inf
+def _contacts(scene, finger_of: dict[str, int], dt) -> tuple[list[bool], float, float]:
+    """Which fingers touch the object (a contact with impulse, or one within 0.1 mm), the total
+    normal force on the object from the fingers, and the deepest separation (negative =
+    penetration) of any contact with the object."""
+    touching = [False, False]
+    force, deepest = 0.0, math.inf
     for c in scene.get_contacts():
-        a, b = c.bodies[0].entity.name, c.bodies[1].entity.name
-        if "object" not in (a, b):
+        b0, b1 = c.bodies
+        a, b = b0.entity.name, b1.entity.name
+        if a == "object":
+            other = b
+        elif b == "object":
+            other = a
+        else:
             continue
-        other = b if a == "object" else a
         pts = c.points
         if not pts:
             continue
-        deepest = min(deepest, min(pt.separation for pt in pts))
-        for k, group in enumerate(finger_groups):
-            if other in group:
-                imp = sum(float(np.linalg.norm(pt.impulse)) for pt in pts)
-                if imp > 0 or min(pt.separation for pt in pts) <= 1e-4:
-                    touching[k] = True
-                force += imp / dt
-    return touching, force, (deepest if np.isfinite(deepest) else 0.0)
+        sep = min(pt.separation for pt in pts)
+        deepest = min(deepest, sep)
+        k = finger_of.get(other)
+        if k is not None:
+            imp = 0.0
+            for pt in pts:
+                x, y, z = pt.impulse
+                imp += math.sqrt(float(x) * x + float(y) * y + float(z) * z)
+            if imp > 0 or sep <= 1e-4:
+                touching[k] = True
+            force += imp / dt
+    return touching, force, (deepest if math.isfinite(deepest) else 0.0)
 
 
 def _opening(hand, gripper) -> float:
