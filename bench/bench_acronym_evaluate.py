@@ -6,7 +6,7 @@ mesh scale, density and friction come from the file, every grasp starts fully op
 Reports agreement, balanced accuracy (mean of the recall on ACRONYM's successes and on its
 failures) and the confusion matrix. Targets: agreement >= 0.80, balanced accuracy >= 0.75.
 
-    python bench/bench_acronym_evaluate.py [--limit 2000] [--threads 2]
+    python bench/bench_acronym_evaluate.py [--limit 2000] [--threads 2] [--config FILE]
 
 Prints a table and writes bench/out/acronym_evaluate.json (and the eval stores under bench/out/).
 """
@@ -33,6 +33,8 @@ def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("--limit", type=int, default=2000)
     ap.add_argument("--threads", type=int, default=2)
+    ap.add_argument("--config", default=None, help="config file (default: the repository's config.yaml)")
+    ap.add_argument("--name", default="acronym_evaluate", help="name of the JSON written under bench/out/")
     args = ap.parse_args()
     rows = []
     for h5 in sorted((ACRONYM / "grasps").glob("*.h5")):
@@ -40,7 +42,7 @@ def main():
             mesh = ACRONYM / f["object/file"][()].decode()
         ns = argparse.Namespace(grasps=str(h5), mesh=str(mesh), gripper=str(REPO / "data/grippers/franka_panda"),
                                 out=str(OUT / f"acronym_{h5.stem.split('_')[0]}_eval.zarr"), units=None,
-                                config=None, mass=None, density=None, friction=None, limit=args.limit,
+                                config=args.config, mass=None, density=None, friction=None, limit=args.limit,
                                 threads=args.threads)
         t = time.perf_counter()
         s = evaluate_external(ns)
@@ -53,7 +55,7 @@ def main():
                        "both_failure", "ours_success_ref_failure", "ours_failure_ref_success", "seconds"]))
     for r in rows:
         print(r["object"], "our failure reasons:", r["failures"])
-    print("json:", write_json("acronym_evaluate", {"rows": rows}))
+    print("json:", write_json(args.name, {"rows": rows, "config": args.config}))
 
 
 if __name__ == "__main__":

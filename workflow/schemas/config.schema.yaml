@@ -326,6 +326,7 @@ properties:
       open_clearance: {type: number, minimum: 0, default: 0.005, description: "each finger starts this far outside the grasp width (m), as collide checked"}
       finger_stiffness: {type: number, exclusiveMinimum: 0, default: 10000.0, description: "finger position drive (N/m; four-bar: scaled by the bar length squared)"}
       finger_damping: {type: number, minimum: 0, default: 100.0}
+      finger_armature: {type: number, minimum: 0, default: 0.0, description: "reflected drive inertia on each finger joint (kg; four-bar: kg m^2 per m^2 of bar length squared). The real fingers are driven through a gearbox, so their effective mass is far above the links'; it also conditions the contact solve"}
       hand_stiffness: {type: number, exclusiveMinimum: 0, default: 100000.0, description: "virtual hand joints' drive"}
       hand_damping: {type: number, minimum: 0, default: 2000.0}
       close_time: {type: number, exclusiveMinimum: 0, default: 0.4, description: "s to ramp the fingers closed (object gravity off)"}

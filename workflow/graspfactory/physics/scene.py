@@ -200,6 +200,7 @@ def build_hand(scene: sapien.Scene, gripper: Gripper, world_from_gripper: np.nda
         lf, rf = joints["left_finger"], joints["right_finger"]
         for j in (lf, rf):
             j.set_drive_properties(params["finger_stiffness"], params["finger_damping"], force, "force")
+            j.set_armature(np.array([params["finger_armature"]], dtype=np.float32))
         art.create_fixed_tendon([links["palm"], links["left_finger"], links["right_finger"]], [0, -1, 1], [0, -1, 1],
                                 rest_length=0.0, stiffness=1e5, damping=10.0)
         q = np.zeros(art.dof)
@@ -212,6 +213,8 @@ def build_hand(scene: sapien.Scene, gripper: Gripper, world_from_gripper: np.nda
         for side in ("left", "right"):
             joints[f"{side}_driver"].set_drive_properties(params["finger_stiffness"] * r * r, params["finger_damping"] * r * r,
                                                           force * lever, "force")
+            for part in ("driver", "pad"):
+                joints[f"{side}_{part}"].set_armature(np.array([params["finger_armature"] * r * r], dtype=np.float32))
             art.create_fixed_tendon([links["palm"], links[f"{side}_driver"], links[f"{side}_pad"]], [0, 1, 1],
                                     [0, 1, 1], rest_length=0.0, stiffness=1e5, damping=10.0)
         art.create_fixed_tendon([links["palm"], links["left_driver"], links["right_driver"]], [0, -1, 1], [0, -1, 1],
