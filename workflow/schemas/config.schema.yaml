@@ -323,6 +323,7 @@ properties:
       position_iterations: {type: integer, minimum: 1, default: 50}
       velocity_iterations: {type: integer, minimum: 0, default: 4}
       contact_offset: {type: number, exclusiveMinimum: 0, default: 0.002, description: "PhysX contact offset (m)"}
+      max_depenetration_velocity: {type: number, exclusiveMinimum: 0, default: 2.0, description: "m/s at most at which PhysX pushes overlapping bodies apart (object and hand links). PhysX's default is unbounded: a finger that sinks into a part is then pushed out in one step, a velocity spike that can eject the object or read as unstable, and that changes with the time step"}
       open_clearance: {type: number, minimum: 0, default: 0.005, description: "each finger starts this far outside the grasp width (m), as collide checked"}
       finger_stiffness: {type: number, exclusiveMinimum: 0, default: 10000.0, description: "finger position drive (N/m; four-bar: scaled by the bar length squared)"}
       finger_damping: {type: number, minimum: 0, default: 100.0}
@@ -332,7 +333,7 @@ properties:
       close_time: {type: number, exclusiveMinimum: 0, default: 0.4, description: "s to ramp the fingers closed (object gravity off)"}
       settle_time: {type: number, minimum: 0, default: 0.2, description: "s with gravity on before the perturbations"}
       max_slip: {type: number, exclusiveMinimum: 0, default: 0.05, description: "m the object may move relative to the palm between closing and the end and still succeed (more: failure 'slipped')"}
-      check_every: {type: integer, minimum: 1, default: 4, description: "contacts are checked every this many steps"}
+      check_every: {type: integer, minimum: 1, default: 8, description: "contacts are checked every this many steps"}
       contact_grace: {type: number, minimum: 0, default: 0.05, description: "s without contact on both fingers before contact_throughout counts the grasp lost (shorter gaps are solver flicker)"}
       max_speed: {type: number, exclusiveMinimum: 0, default: 20.0, description: "object speed (m/s) above which the simulation is unstable"}
       max_penetration: {type: number, exclusiveMinimum: 0, default: 0.01, description: "penetration (m) beyond which the simulation is unstable"}

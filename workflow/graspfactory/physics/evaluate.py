@@ -10,8 +10,8 @@ Protocol (paper Section 3.3, Algorithm 1 step 3), for one grasp in a fresh scene
    checked). If the object overlaps the hand beyond ``penetration_tolerance`` after the first
    step: ``initial_collision``.
 3. Close: the finger drive targets ramp past the closed limit over ``close_time``, force-limited to
-   the gripper's ``closing_force``; gravity is off for the object meanwhile. No contact on both
-   pads at the end: ``no_contact``.
+   the gripper's ``closing_force``; gravity is off for the object meanwhile. Both pads not in
+   contact at the end (for ``contact_grace`` or longer, or never during closing): ``no_contact``.
 4. Gravity on, ``settle_time``, then the gripper's perturbation phases (config ``protocols``):
    smooth moves of the hand (lift, lower, rotations about world axes) and shakes.
 5. Success criterion per gripper: ``contact_throughout`` (Franka Panda: both fingers keep contact
@@ -138,6 +138,7 @@ def simulate(obj: ObjectModel, gripper: Gripper, object_from_gripper: np.ndarray
     palm = hand.links["palm"]
     palm_from_object_closed = None
     apart_since = None  # first check of the current run without contact on both fingers
+    last_both = closing_gap = None
     grace = float(params["contact_grace"])
 
     def fail(kind, phase, step):
@@ -194,11 +195,19 @@ def simulate(obj: ObjectModel, gripper: Gripper, object_from_gripper: np.ndarray
         if step == 0 and deepest < -params["penetration_tolerance"]:
             return _finish(fail("initial_collision", phase, step), traj, keep_trajectory)
         both = all(touching)
+        if step < n_close:
+            # the last check with both fingers touching, and the first check of the gap since
+            if both:
+                last_both, closing_gap = step, None
+            elif closing_gap is None:
+                closing_gap = step
         if step == n_close - 1:
             out.closed_width = _opening(hand, gripper)
-            if not both:
+            # as later on, a gap in contact shorter than the grace time is solver flicker
+            if last_both is None or (not both and (step - closing_gap) * dt >= grace):
                 return _finish(fail("no_contact", phase, step), traj, keep_trajectory)
             in_contact_since = step
+            apart_since = closing_gap
             palm_from_object_closed = np.linalg.inv(to_matrix(palm.entity.pose)) @ to_matrix(body.entity.pose)
         if step >= n_close:
             if both:

@@ -99,6 +99,7 @@ def add_object(scene: sapien.Scene, hulls: list[np.ndarray], world_from_object: 
         shape.set_density(density)
         body.attach(shape)
     body.set_disable_gravity(True)
+    body.set_max_depenetration_velocity(float(params["max_depenetration_velocity"]))
     body.set_solver_position_iterations(int(params["position_iterations"]))
     body.set_solver_velocity_iterations(int(params["velocity_iterations"]))
     ent = sapien.Entity()
@@ -190,6 +191,7 @@ def build_hand(scene: sapien.Scene, gripper: Gripper, world_from_gripper: np.nda
     links = {lk.name: lk for lk in art.links}
     for lk in art.links:
         lk.set_disable_gravity(True)
+        lk.set_max_depenetration_velocity(float(params["max_depenetration_velocity"]))
     joints = {j.name: j for j in art.joints}
     virtual = {n: joints[f"v_{n}"] for n in VIRTUAL}
     for j in virtual.values():
