@@ -5,14 +5,19 @@ The grasps are each object's evaluated representatives from a finished default r
 (results/grasps/<gripper>/<object>/eval.zarr; run ``snakemake --cores all`` first), at most
 --per-object of them. Single process: rates are per core.
 
-    python bench/bench_evaluate.py [--per-object 12]
+    python bench/bench_evaluate.py [--per-object 12] [--set KEY=VALUE ...] [--name evaluate]
 
-Prints a table and writes bench/out/evaluate.json. Target: 10 grasps/s per core, 98% agreement.
+``--set`` overrides an evaluate setting for the fast run (the reference is derived from it), for
+example ``--set position_iterations=10 --set velocity_iterations=1`` to see what fewer
+iterations cost in agreement.
+
+Prints a table and writes bench/out/<name>.json. Target: 10 grasps/s per core, 98% agreement.
 """
 
 from __future__ import annotations
 
 import argparse
+import json
 import sys
 import time
 from pathlib import Path
@@ -34,8 +39,17 @@ def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("--per-object", type=int, default=12)
     ap.add_argument("--results", default=str(REPO / "results"))
+    ap.add_argument("--set", action="append", default=[], metavar="KEY=VALUE",
+                    help="override an evaluate setting (VALUE is read as JSON)")
+    ap.add_argument("--name", default="evaluate", help="name of the JSON written under bench/out/")
     args = ap.parse_args()
+    overrides = {}
+    for kv in args.set:
+        key, _, value = kv.partition("=")
+        overrides[key] = json.loads(value)
     cfg = load_config(REPO / "config.yaml")
+    if overrides:  # validated like any config
+        cfg = load_config(REPO / "config.yaml", overrides={"evaluate": dict(cfg["evaluate"], **overrides)})
     fast = cfg["evaluate"]
     ref = dict(fast, dt=fast["dt"] / 2, position_iterations=2 * fast["position_iterations"],
                velocity_iterations=2 * fast["velocity_iterations"])
@@ -76,7 +90,7 @@ def main():
                             "agreement": sum(r["agreement"] * r["grasps"] for r in sel) / tot})
     print()
     print(table(summary, ["gripper", "grasps", "per_s", "reference_per_s", "agreement"]))
-    print("json:", write_json("evaluate", {"rows": rows, "summary": summary, "fast": fast, "reference": ref}))
+    print("json:", write_json(args.name, {"rows": rows, "summary": summary, "fast": fast, "reference": ref}))
 
 
 if __name__ == "__main__":

@@ -147,3 +147,25 @@ def test_evaluate_any_grasp_file(tmp_path, panda):
     a = read_arrays(tmp_path / "eval.zarr")
     assert list(a["success"]) == [True, True, False] and summary["evaluated"] == 3
     assert read_meta(tmp_path / "eval.zarr")["record"]["mass_kg"] == pytest.approx(0.2)
+
+
+def test_depenetration_is_capped(params):
+    """Two overlapping parts are pushed apart no faster than max_depenetration_velocity; with
+    PhysX's own default (unbounded) a deep overlap is undone at once."""
+    from graspfactory.physics.scene import add_object, new_scene
+
+    b = trimesh.creation.box((0.04, 0.04, 0.04))
+    moved = {}
+    for cap in (0.1, 1e32):
+        p = dict(params, max_depenetration_velocity=cap)
+        scene = new_scene(p)
+        bodies = []
+        for x in (0.0, 0.035):  # 5 mm overlap along x
+            T = np.eye(4)
+            T[0, 3] = x
+            bodies.append(add_object(scene, [b.vertices], T, 0.2, b.volume, p))
+        scene.step()
+        moved[cap] = max(abs(float(body.entity.pose.p[0]) - x) for body, x in zip(bodies, (0.0, 0.035)))
+    dt = params["dt"]
+    assert moved[0.1] <= 0.1 * dt * 1.01
+    assert moved[1e32] > 2 * 0.1 * dt

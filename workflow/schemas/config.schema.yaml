@@ -323,7 +323,7 @@ properties:
       position_iterations: {type: integer, minimum: 1, default: 50}
       velocity_iterations: {type: integer, minimum: 0, default: 4}
       contact_offset: {type: number, exclusiveMinimum: 0, default: 0.002, description: "PhysX contact offset (m)"}
-      max_depenetration_velocity: {type: number, exclusiveMinimum: 0, default: 2.0, description: "m/s at most at which PhysX pushes overlapping bodies apart (object and hand links). PhysX's default is unbounded: a finger that sinks into a part is then pushed out in one step, a velocity spike that can eject the object or read as unstable, and that changes with the time step"}
+      max_depenetration_velocity: {type: number, exclusiveMinimum: 0, default: 2.0, description: "m/s at most at which PhysX pushes overlapping bodies apart (object and hand links). PhysX's default is unbounded: a finger that sinks into a part is then pushed out at once, which can eject the part or blow the step up (read as unstable), and which changes with the time step"}
       open_clearance: {type: number, minimum: 0, default: 0.005, description: "each finger starts this far outside the grasp width (m), as collide checked"}
       finger_stiffness: {type: number, exclusiveMinimum: 0, default: 10000.0, description: "finger position drive (N/m; four-bar: scaled by the bar length squared)"}
       finger_damping: {type: number, minimum: 0, default: 100.0}
