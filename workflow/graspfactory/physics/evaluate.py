@@ -255,9 +255,10 @@ def _finger_index(hand) -> dict[str, int]:
 def _contacts(scene, finger_of: dict[str, int], dt) -> tuple[list[bool], float, float]:
     """Which fingers touch the object (a contact with impulse, or one within 0.1 mm), the total
     normal force on the object from the fingers, and the deepest separation (negative =
-    penetration) of any contact with the object."""
+    penetration) of any contact with the object. PhysX may report the same contacts in another
+    order from run to run, so the force is an exactly rounded sum (the same for any order)."""
     touching = [False, False]
-    force, deepest = 0.0, math.inf
+    impulses, deepest = [], math.inf
     for c in scene.get_contacts():
         b0, b1 = c.bodies
         a, b = b0.entity.name, b1.entity.name
@@ -276,12 +277,13 @@ def _contacts(scene, finger_of: dict[str, int], dt) -> tuple[list[bool], float, 
         if k is not None:
             imp = 0.0
             for pt in pts:
-                x, y, z = pt.impulse
-                imp += math.sqrt(float(x) * x + float(y) * y + float(z) * z)
+                x, y, z = (float(v) for v in pt.impulse)
+                m = math.sqrt(x * x + y * y + z * z)
+                impulses.append(m)
+                imp += m
             if imp > 0 or sep <= 1e-4:
                 touching[k] = True
-            force += imp / dt
-    return touching, force, (deepest if math.isfinite(deepest) else 0.0)
+    return touching, math.fsum(impulses) / dt, (deepest if math.isfinite(deepest) else 0.0)
 
 
 def _opening(hand, gripper) -> float:

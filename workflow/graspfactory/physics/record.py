@@ -52,19 +52,22 @@ class Recorder:
         text = ", ".join(f"{k}={v}" for k, v in label.items())
         rec.set_time("sim_time", duration=0.0)
         rec.log("label", rr.TextLog(text, level="INFO" if label.get("success") else "WARN"))
-        obj = trajectory["object"]
-        links = trajectory["links"]
-        for i, t in enumerate(trajectory["time"]):
-            rec.set_time("sim_time", duration=float(t))
-            p, q = obj[i, :3], obj[i, 3:]
-            rec.log("world/object", rr.Transform3D(translation=p, quaternion=rr.Quaternion(xyzw=[q[1], q[2], q[3], q[0]])))
-            for k, name in enumerate(names):
-                lp, lq = links[i, k, :3], links[i, k, 3:]
-                rec.log(f"world/hand/{name}", rr.Transform3D(translation=lp,
-                                                             quaternion=rr.Quaternion(xyzw=[lq[1], lq[2], lq[3], lq[0]])))
-        for t, f in trajectory["force"]:
-            rec.set_time("sim_time", duration=float(t))
-            rec.log("finger_force", rr.Scalars(float(f)))
+        # the poses over time go as columns, one call per entity (a log call per step is slow)
+        def timeline(t):
+            t = np.asarray(t, dtype=np.float64)
+            return [rr.TimeColumn("grasp", sequence=np.full(len(t), int(index), dtype=np.int64)),
+                    rr.TimeColumn("sim_time", duration=t)]
+
+        times = np.asarray(trajectory["time"], dtype=np.float64)
+        n = len(times)
+        obj = np.asarray(trajectory["object"], dtype=np.float64).reshape(n, 7)
+        links = np.asarray(trajectory["links"], dtype=np.float64).reshape(n, len(names), 7)
+        for path, poses in [("world/object", obj)] + [(f"world/hand/{name}", links[:, k]) for k, name in enumerate(names)]:
+            rec.send_columns(path, indexes=timeline(times), columns=rr.Transform3D.columns(
+                translation=poses[:, :3], quaternion=poses[:, [4, 5, 6, 3]]))  # wxyz -> xyzw
+        if len(trajectory["force"]):
+            tf = np.asarray(trajectory["force"], dtype=np.float64).reshape(-1, 2)
+            rec.send_columns("finger_force", indexes=timeline(tf[:, 0]), columns=rr.Scalars.columns(scalars=tf[:, 1]))
 
     def close(self) -> None:
         self.rec.flush()

@@ -60,27 +60,30 @@ def protocol_for(params: dict, gripper: Gripper) -> dict:
 _W: dict = {}
 
 
-def _init(obj, gripper, params, protocol):
-    _W.update(obj=obj, gripper=gripper, params=params, protocol=protocol)
+def _init(obj, gripper, params, protocol, keep_trajectory=False):
+    _W.update(obj=obj, gripper=gripper, params=params, protocol=protocol, keep=keep_trajectory)
 
 
 def _one(args):
     T, w = args
-    o = simulate(_W["obj"], _W["gripper"], T, w, _W["params"], _W["protocol"])
-    o.trajectory = {}
+    o = simulate(_W["obj"], _W["gripper"], T, w, _W["params"], _W["protocol"], keep_trajectory=_W["keep"])
+    if not _W["keep"]:
+        o.trajectory = {}
     return o
 
 
 def evaluate_grasps(obj: ObjectModel, gripper: Gripper, poses: np.ndarray, widths: np.ndarray, params: dict,
-                    workers: int = 1) -> list[Outcome]:
-    """Simulate every grasp; the result does not depend on ``workers`` (one fresh scene each)."""
+                    workers: int = 1, keep_trajectory: bool = False) -> list[Outcome]:
+    """Simulate every grasp; the result does not depend on ``workers`` (one fresh scene each).
+    ``keep_trajectory`` also returns each grasp's states (for recordings)."""
     protocol = protocol_for(params, gripper)
     tasks = list(zip(poses, widths))
-    if workers <= 1 or len(tasks) <= 1:
-        _init(obj, gripper, params, protocol)
+    workers = min(workers, len(tasks))
+    if workers <= 1:
+        _init(obj, gripper, params, protocol, keep_trajectory)
         return [_one(t) for t in tasks]
     with ProcessPoolExecutor(max_workers=workers, mp_context=mp.get_context("fork"),
-                             initializer=_init, initargs=(obj, gripper, params, protocol)) as ex:
+                             initializer=_init, initargs=(obj, gripper, params, protocol, keep_trajectory)) as ex:
         return list(ex.map(_one, tasks, chunksize=max(1, len(tasks) // (4 * workers))))
 
 
@@ -145,7 +148,7 @@ def run_evaluate(clusters: str, grasps: str, convex: str, mesh_store: str, gripp
         record = label_summary(outcomes)
         record.update({"mass_kg": obj.mass, "friction": params["friction"], "center_mass": obj.com.tolist(),
                        "representatives": int(len(reps))})
-        write_recording(recording, object_id, gripper, obj, poses, widths, outcomes, params)
+        write_recording(recording, object_id, gripper, obj, poses, widths, outcomes, params, workers)
         return arrays, record
 
     meta = run_stage(out=out, stage="evaluate", object_id=object_id, params=params, gripper=gripper.name,
@@ -156,18 +159,19 @@ def run_evaluate(clusters: str, grasps: str, convex: str, mesh_store: str, gripp
     return meta
 
 
-def write_recording(path, object_id, gripper, obj, poses, widths, outcomes, params) -> list[int]:
+def write_recording(path, object_id, gripper, obj, poses, widths, outcomes, params, workers: int = 1) -> list[int]:
+    """Re-simulate the recorded sample (in ``workers`` processes) with its states, check each
+    label against the first run, and write the recording."""
     from .record import Recorder
 
     picked = recorded_sample(outcomes, params["record_per_reason"])
+    again = evaluate_grasps(obj, gripper, poses[picked], widths[picked], params, workers, keep_trajectory=True)
     tmp = f"{path}.partial-{os.getpid()}"
     Path(path).parent.mkdir(parents=True, exist_ok=True)
     rec = Recorder(tmp, object_id, gripper.name, obj.vertices, obj.faces,
                    {"object_id": object_id, "gripper": gripper.name, "friction": params["friction"],
                     "mass_kg": obj.mass, "dt": params["dt"]})
-    protocol = protocol_for(params, gripper)
-    for i in picked:
-        o = simulate(obj, gripper, poses[i], widths[i], params, protocol, keep_trajectory=True)
+    for i, o in zip(picked, again):
         assert o.success == outcomes[i].success and o.failure == outcomes[i].failure, "non-deterministic simulation"
         rec.log_grasp(i, {"success": o.success, "failure": o.failure, "phase": o.failure_phase,
                           "time": round(o.failure_time, 4)}, o.trajectory)
