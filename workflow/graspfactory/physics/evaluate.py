@@ -138,7 +138,8 @@ def simulate(obj: ObjectModel, gripper: Gripper, object_from_gripper: np.ndarray
     palm = hand.links["palm"]
     palm_from_object_closed = None
     apart_since = None  # first check of the current run without contact on both fingers
-    last_both = closing_gap = None
+    # while closing: whether both fingers touched at some check, and the first check of the gap since
+    ever_both, closing_gap = False, None
     grace = float(params["contact_grace"])
 
     def fail(kind, phase, step):
@@ -196,15 +197,14 @@ def simulate(obj: ObjectModel, gripper: Gripper, object_from_gripper: np.ndarray
             return _finish(fail("initial_collision", phase, step), traj, keep_trajectory)
         both = all(touching)
         if step < n_close:
-            # the last check with both fingers touching, and the first check of the gap since
             if both:
-                last_both, closing_gap = step, None
+                ever_both, closing_gap = True, None
             elif closing_gap is None:
                 closing_gap = step
         if step == n_close - 1:
             out.closed_width = _opening(hand, gripper)
             # as later on, a gap in contact shorter than the grace time is solver flicker
-            if last_both is None or (not both and (step - closing_gap) * dt >= grace):
+            if not ever_both or (not both and (step - closing_gap) * dt >= grace):
                 return _finish(fail("no_contact", phase, step), traj, keep_trajectory)
             in_contact_since = step
             apart_since = closing_gap
