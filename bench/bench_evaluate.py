@@ -9,7 +9,9 @@ The grasps are each object's evaluated representatives from a finished default r
 
 ``--set`` overrides an evaluate setting for the fast run (the reference is derived from it), for
 example ``--set position_iterations=10 --set velocity_iterations=1`` to see what fewer
-iterations cost in agreement.
+iterations cost in agreement. ``--ref-set`` overrides a setting of the reference after that, so
+a cheaper run can be held to a fixed, stronger reference, for example
+``--ref-set position_iterations=100 --ref-set velocity_iterations=8``.
 
 Prints a table and writes bench/out/<name>.json. Target: 10 grasps/s per core, 98% agreement.
 """
@@ -41,18 +43,27 @@ def main():
     ap.add_argument("--results", default=str(REPO / "results"))
     ap.add_argument("--set", action="append", default=[], metavar="KEY=VALUE",
                     help="override an evaluate setting (VALUE is read as JSON)")
+    ap.add_argument("--ref-set", action="append", default=[], metavar="KEY=VALUE",
+                    help="override a setting of the reference (after it is derived from the fast run)")
     ap.add_argument("--name", default="evaluate", help="name of the JSON written under bench/out/")
     args = ap.parse_args()
-    overrides = {}
-    for kv in args.set:
-        key, _, value = kv.partition("=")
-        overrides[key] = json.loads(value)
+
+    def parse(pairs):
+        out = {}
+        for kv in pairs:
+            key, _, value = kv.partition("=")
+            out[key] = json.loads(value)
+        return out
+
+    overrides, ref_overrides = parse(args.set), parse(args.ref_set)
     cfg = load_config(REPO / "config.yaml")
     if overrides:  # validated like any config
         cfg = load_config(REPO / "config.yaml", overrides={"evaluate": dict(cfg["evaluate"], **overrides)})
     fast = cfg["evaluate"]
     ref = dict(fast, dt=fast["dt"] / 2, position_iterations=2 * fast["position_iterations"],
                velocity_iterations=2 * fast["velocity_iterations"])
+    if ref_overrides:
+        ref = load_config(REPO / "config.yaml", overrides={"evaluate": dict(ref, **ref_overrides)})["evaluate"]
     res = Path(args.results)
     rows = []
     for gname in cfg["grippers"]:

@@ -102,6 +102,27 @@ def test_very_low_friction_loses_the_grasp(panda, params):
     assert not o.success and o.failure == "lost" and o.failure_phase >= 1
 
 
+def test_between_at_end_stops_once_the_object_cannot_come_back(robotiq, params, monkeypatch):
+    """A 2F-85 grasp at very low friction drops the box. The run stops once the free box's path
+    keeps it out of the hand's reach to the end; its label is the one running to the end gives, and
+    it is dated from when both pads last touched, not from the end."""
+    import graspfactory.physics.evaluate as ev
+
+    obj = box_model()
+    p = dict(params, friction=0.01)
+    prot = protocol_for(p, robotiq)
+    n_total = round((p["close_time"] + p["settle_time"] + sum(ph["duration"] for ph in prot["phases"])) / p["dt"])
+    early = simulate(obj, robotiq, face_grasp(robotiq, 0.05), 0.05, p, prot, keep_trajectory=True)
+    assert not early.success and early.failure == "lost", early
+    assert len(early.trajectory["time"]) < n_total - 10  # stopped early
+    assert early.failure_phase < len(prot["phases"]) + 1 and early.failure_time < early.trajectory["time"][-1]
+    monkeypatch.setattr(ev, "_gone", lambda *a: False)
+    full = simulate(obj, robotiq, face_grasp(robotiq, 0.05), 0.05, p, prot, keep_trajectory=True)
+    assert len(full.trajectory["time"]) == n_total
+    assert (full.success, full.failure, full.failure_phase, full.failure_time) == \
+        (early.success, early.failure, early.failure_phase, early.failure_time)
+
+
 def test_two_runs_identical_labels_and_states(panda, params):
     obj = box_model()
     T = face_grasp(panda, 0.05, yaw=0.3, offset=(0.004, -0.003, 0.002))
@@ -169,3 +190,19 @@ def test_depenetration_is_capped(params):
     dt = params["dt"]
     assert moved[0.1] <= 0.1 * dt * 1.01
     assert moved[1e32] > 2 * 0.1 * dt
+
+
+def test_contact_manifolds_per_gripper(params, panda, robotiq):
+    """PCM is chosen per gripper (the defaults: off for the Panda, on for the 2F-85), and labels
+    stored before the setting existed, whose params lack it, are reproduced with PCM on."""
+    import sapien.physx as px
+
+    from graspfactory.physics.scene import configure, pcm_for
+
+    assert pcm_for(params, panda.name) is False and pcm_for(params, robotiq.name) is True
+    assert pcm_for(dict(params, pcm={}), panda.name) is params["default_pcm"]
+    old = {k: v for k, v in params.items() if k not in ("pcm", "default_pcm")}
+    assert pcm_for(old, panda.name) is True
+    for on in (False, True):
+        configure(params, on)
+        assert px.get_scene_config().enable_pcm is on

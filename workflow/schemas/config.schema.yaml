@@ -320,6 +320,18 @@ properties:
       gravity: {type: number, minimum: 0, default: 9.81, description: "m/s^2 along -z"}
       dt: {type: number, exclusiveMinimum: 0, default: 0.004166666666666667, description: "time step (s), 1/240"}
       solver: {enum: [TGS, PGS], default: TGS}
+      pcm:
+        type: object
+        additionalProperties: {type: boolean}
+        default: {franka_panda: false, robotiq_2f85: true}
+        description: >
+          Per gripper: PhysX persistent contact manifolds (PhysX's own default) or, off, contacts
+          made afresh each step. For the Panda, PCM made box-against-thin-hull contacts flip their
+          normal and report a centimetre of penetration at once (read as unstable), squeezed parts
+          out while closing, or tripled the grip force; each of the Panda's disagreements with its
+          high-accuracy reference went back to that, and all go away without PCM. The 2F-85 agrees
+          with its reference less often without PCM (92% against 99%), so it keeps it.
+      default_pcm: {type: boolean, default: true, description: "for grippers not named in pcm"}
       position_iterations: {type: integer, minimum: 1, default: 50}
       velocity_iterations: {type: integer, minimum: 0, default: 4}
       contact_offset: {type: number, exclusiveMinimum: 0, default: 0.002, description: "PhysX contact offset (m)"}

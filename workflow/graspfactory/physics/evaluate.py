@@ -20,6 +20,14 @@ Protocol (paper Section 3.3, Algorithm 1 step 3), for one grasp in a fresh scene
    the object is still held between the pads at the end). Either way, an object that moved more
    than ``max_slip`` relative to the palm since closing is ``slipped``, not a success: it slid
    through the fingers while touching them. A failure records the phase and time.
+   ``lost`` is dated from the start of the contact gap that ended the grasp (the last time both
+   fingers touched), for either criterion, not from when the criterion noticed it.
+6. ``between_at_end`` need not run to the end to know a grasp is lost: once the object touches no
+   hand link and flies free, its centre follows PhysX's own integration of gravity exactly, and the
+   hand's pivot follows the protocol's schedule. If that path keeps the object farther from the
+   hand than both can reach (object radius + hand radius + a margin) for every remaining step, no
+   contact can return and the object cannot end between the pads, so the grasp is ``lost`` then,
+   with the same label it would get at the end. The motion integrals and the slip then stop there.
 
 A simulation that goes unstable (non-finite state, object speed above ``max_speed``, penetration
 deeper than ``max_penetration``) is labelled ``unstable``, never success.
@@ -34,7 +42,7 @@ import numpy as np
 
 from ..grippers import Gripper
 from .labels import FAILURES  # noqa: F401 -- re-exported
-from .scene import VIRTUAL, add_object, build_hand, new_scene, to_matrix
+from .scene import VIRTUAL, add_object, build_hand, new_scene, pcm_for, to_matrix
 
 VIRTUAL_INDEX = {n: i for i, n in enumerate(VIRTUAL)}
 
@@ -114,7 +122,7 @@ def simulate(obj: ObjectModel, gripper: Gripper, object_from_gripper: np.ndarray
     open_width = min(float(width) + 2 * params["open_clearance"], gripper.max_width)
     W_g = world_from_gripper_start(gripper, width)
     W_o = W_g @ np.linalg.inv(object_from_gripper)
-    scene = new_scene(params)
+    scene = new_scene(params, pcm_for(params, gripper.name))
     body = add_object(scene, obj.hulls, W_o, obj.mass, obj.volume, params)
     moves, move_phase = hand_schedule(protocol["phases"], dt)
     hand = build_hand(scene, gripper, W_g, open_width, params)
@@ -142,9 +150,25 @@ def simulate(obj: ObjectModel, gripper: Gripper, object_from_gripper: np.ndarray
     ever_both, closing_gap = False, None
     grace = float(params["contact_grace"])
 
+    def phase_at(step):
+        if step < n_close:
+            return 0
+        if step < n_close + n_settle:
+            return 1
+        return int(move_phase[step - n_close - n_settle])
+
     def fail(kind, phase, step):
         out.failure, out.failure_phase, out.failure_time = kind, int(phase), step * dt
         return out
+
+    # between_at_end: the hand's pivot per step (virtual x, y, z targets), to see when a free object
+    # can no longer come back (see the module docstring, point 6)
+    if criterion == "between_at_end":
+        pivot = np.concatenate([np.zeros((n_close + n_settle, 3)), moves[:, :3]])
+        com_local = np.asarray(body.cmass_local_pose.p, dtype=np.float64)
+        obj_radius = max(float(np.linalg.norm(h - com_local, axis=1).max()) for h in obj.hulls)
+        reach = obj_radius + hand.reach + 2 * float(params["contact_offset"]) + _FREE_MARGIN
+        g_z = -float(params["gravity"])
 
     ent = body.entity
     # per move step, only the virtual joints whose target changes are set (the others keep theirs)
@@ -188,7 +212,7 @@ def simulate(obj: ObjectModel, gripper: Gripper, object_from_gripper: np.ndarray
             out.motion_perturb_angular += spin * dt
         if step % every and step not in (0, n_close - 1, n_total - 1):
             continue
-        touching, force, deepest = _contacts(scene, finger_of, dt)
+        touching, force, deepest, any_contact = _contacts(scene, finger_of, dt)
         if keep_trajectory:
             traj["force"].append((step * dt, force))
         if deepest < -params["max_penetration"]:
@@ -218,13 +242,17 @@ def simulate(obj: ObjectModel, gripper: Gripper, object_from_gripper: np.ndarray
                 apart_since = step if apart_since is None else apart_since
                 # a contact gap shorter than the grace time is solver flicker, not a lost grasp
                 if criterion == "contact_throughout" and (step - apart_since) * dt >= grace:
-                    return _finish(fail("lost", phase, apart_since), traj, keep_trajectory, palm, body,
-                                   palm_from_object_closed, forces)
-    if criterion == "between_at_end":
-        touching, _, _ = _contacts(scene, finger_of, dt)
-        if not all(touching) and not _between(hand, body, gripper):
-            return _finish(fail("lost", phase, n_total - 1), traj, keep_trajectory, palm, body,
-                           palm_from_object_closed, forces)
+                    return _finish(fail("lost", phase_at(apart_since), apart_since), traj, keep_trajectory, palm,
+                                   body, palm_from_object_closed, forces)
+                if criterion == "between_at_end" and not any_contact and step < n_total - 1 and \
+                        _gone(body, pivot[step + 1:], step, dt, g_z, reach):
+                    return _finish(fail("lost", phase_at(apart_since), apart_since), traj, keep_trajectory, palm,
+                                   body, palm_from_object_closed, forces)
+    if criterion == "between_at_end" and apart_since is not None and not _between(hand, body, gripper):
+        # the last check (at the last step) found no contact on both fingers, and the centre of mass
+        # is not between the pads either
+        return _finish(fail("lost", phase_at(apart_since), apart_since), traj, keep_trajectory, palm, body,
+                       palm_from_object_closed, forces)
     out.success = True
     out = _finish(out, traj, keep_trajectory, palm, body, palm_from_object_closed, forces)
     if out.slip_translation > params["max_slip"]:
@@ -246,19 +274,40 @@ def _finish(out, traj, keep, palm=None, body=None, palm_from_object_closed=None,
     return out
 
 
+# m, beyond the object's and the hand's radii, that a free object must keep from the hand's pivot
+# for every remaining step before a between_at_end grasp is called lost early: it covers the
+# hand's drive lag behind its targets (well under a millimetre at the default stiffness)
+_FREE_MARGIN = 0.02
+
+
+def _gone(body, pivot_ahead: np.ndarray, step: int, dt: float, g_z: float, reach: float) -> bool:
+    """Whether a free object (no contact now) stays farther than ``reach`` from the hand's pivot
+    at every remaining step. With no contact, PhysX integrates the centre of mass by semi-implicit
+    Euler (v += g dt, then x += v dt; no linear damping), so after k steps it is at
+    x0 + k dt v0 + k (k + 1) / 2 dt^2 g."""
+    ent = body.entity
+    com = to_matrix(ent.pose) @ np.append(np.asarray(body.cmass_local_pose.p, dtype=np.float64), 1.0)
+    v = np.asarray(body.linear_velocity, dtype=np.float64)
+    k = np.arange(1, len(pivot_ahead) + 1, dtype=np.float64)[:, None]
+    path = com[:3] + k * dt * v
+    path[:, 2:] += 0.5 * k * (k + 1) * dt * dt * g_z
+    return bool(np.min(np.linalg.norm(path - pivot_ahead, axis=1)) > reach)
+
+
 def _finger_index(hand) -> dict[str, int]:
     """Entity name -> finger (0 left, 1 right) for the links that count as each finger."""
     return {n: k for k, side in enumerate(("left", "right")) for n in hand.links
             if n.startswith(side) and not n.endswith("driver")}
 
 
-def _contacts(scene, finger_of: dict[str, int], dt) -> tuple[list[bool], float, float]:
+def _contacts(scene, finger_of: dict[str, int], dt) -> tuple[list[bool], float, float, bool]:
     """Which fingers touch the object (a contact with impulse, or one within 0.1 mm), the total
-    normal force on the object from the fingers, and the deepest separation (negative =
-    penetration) of any contact with the object. PhysX may report the same contacts in another
-    order from run to run, so the force is an exactly rounded sum (the same for any order)."""
+    normal force on the object from the fingers, the deepest separation (negative = penetration)
+    of any contact with the object, and whether the object has any contact point at all (with any
+    hand link, within the contact offsets). PhysX may report the same contacts in another order
+    from run to run, so the force is an exactly rounded sum (the same for any order)."""
     touching = [False, False]
-    impulses, deepest = [], math.inf
+    impulses, deepest, any_contact = [], math.inf, False
     for c in scene.get_contacts():
         b0, b1 = c.bodies
         a, b = b0.entity.name, b1.entity.name
@@ -271,6 +320,7 @@ def _contacts(scene, finger_of: dict[str, int], dt) -> tuple[list[bool], float, 
         pts = c.points
         if not pts:
             continue
+        any_contact = True
         sep = min(pt.separation for pt in pts)
         deepest = min(deepest, sep)
         k = finger_of.get(other)
@@ -283,7 +333,7 @@ def _contacts(scene, finger_of: dict[str, int], dt) -> tuple[list[bool], float, 
                 imp += m
             if imp > 0 or sep <= 1e-4:
                 touching[k] = True
-    return touching, math.fsum(impulses) / dt, (deepest if math.isfinite(deepest) else 0.0)
+    return touching, math.fsum(impulses) / dt, (deepest if math.isfinite(deepest) else 0.0), any_contact
 
 
 def _opening(hand, gripper) -> float:

@@ -58,12 +58,21 @@ def axis_frame(axis) -> sapien.Pose:
     return to_pose(T)
 
 
-def configure(params: dict) -> None:
+def pcm_for(params: dict, gripper_name: str) -> bool:
+    """Whether PhysX's persistent contact manifolds are on for this gripper (labels stored before
+    the setting existed used them)."""
+    pcm = params.get("pcm", True)
+    if isinstance(pcm, dict):
+        return bool(pcm.get(gripper_name, params.get("default_pcm", True)))
+    return bool(pcm)
+
+
+def configure(params: dict, pcm: bool = True) -> None:
     """Set SAPIEN's process-wide scene, body and shape configs from the evaluate params."""
     sc = px.PhysxSceneConfig()
     sc.gravity = np.array([0.0, 0.0, -float(params["gravity"])], dtype=np.float32)
     sc.enable_tgs = params["solver"] == "TGS"
-    sc.enable_pcm = True
+    sc.enable_pcm = bool(pcm)
     sc.enable_ccd = False
     sc.enable_enhanced_determinism = True
     sc.enable_friction_every_iteration = True
@@ -80,8 +89,8 @@ def configure(params: dict) -> None:
     px.set_shape_config(shc)
 
 
-def new_scene(params: dict) -> sapien.Scene:
-    configure(params)
+def new_scene(params: dict, pcm: bool = True) -> sapien.Scene:
+    configure(params, pcm)
     scene = sapien.Scene([px.PhysxCpuSystem()])
     scene.set_timestep(float(params["dt"]))
     return scene
@@ -119,6 +128,7 @@ class Hand:
     pads: list  # link components that touch the object (left, right)
     links: dict  # name -> link component (for recording)
     kind: str
+    reach: float = float("inf")  # m: no hand point is ever farther from the pivot (virtual x, y, z)
 
 
 def _link(builder, parent, name, joint_type, axis_pose_parent, axis_pose_child, limits, mass=0.01):
@@ -230,7 +240,18 @@ def build_hand(scene: sapien.Scene, gripper: Gripper, world_from_gripper: np.nda
     art.set_qpos(q)
     for j in fingers:
         j.set_drive_target(float(q[names.index(j.name)]))
-    return Hand(art, virtual, fingers, [links[n] for n in pad_names], links, kin["type"])
+    # The hand is rigid about its pivot but for the fingers, whose points move by at most their
+    # travel: a prismatic finger closes by at most half the width; a 2F-85 pad translates (it keeps
+    # its orientation) along an arc of radius r, so by at most its chord, 2 r.
+    travel = 0.5 * width if kin["type"] == "prismatic" else 2.0 * r
+    reach = 0.0
+    for name, lk in links.items():
+        for sh in lk.get_collision_shapes():
+            T = to_matrix(lk.entity_pose * sh.local_pose)
+            corners = np.array([[sx, sy, sz] for sx in (-1, 1) for sy in (-1, 1) for sz in (-1, 1)]) * sh.half_size
+            d = np.linalg.norm(corners @ T[:3, :3].T + T[:3, 3], axis=1).max()
+            reach = max(reach, d + (0.0 if name == "palm" else travel))
+    return Hand(art, virtual, fingers, [links[n] for n in pad_names], links, kin["type"], float(reach))
 
 
 def _finger_boxes(link_builder, sign, pad, fin, tcp_z, mat):
