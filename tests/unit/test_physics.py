@@ -96,6 +96,29 @@ def test_object_moving_in_the_hand_is_slipped_not_success(panda, params):
     assert not o.success and o.failure == "slipped" and o.slip_translation == ok.slip_translation
 
 
+def test_slip_is_measured_at_the_grasp_point():
+    """A part that turns about the grasp point has not slid through the fingers, however far its
+    own origin moves; one that slides along the pads has."""
+    from types import SimpleNamespace
+
+    from graspfactory.physics.evaluate import Outcome, _finish
+    from graspfactory.physics.scene import to_pose
+
+    def link(T):
+        return SimpleNamespace(entity=SimpleNamespace(pose=to_pose(T)))
+
+    grasp_point = np.array([0.0, 0.0, 0.1, 1.0])  # the TCP, 10 cm along the palm's z
+    closed = np.eye(4)
+    closed[:3, 3] = [0.3, 0.0, 0.1]  # the part's origin 30 cm from the grasp point
+    turn = trimesh.transformations.rotation_matrix(0.5, [1, 0, 0], point=grasp_point[:3])  # about the closing axis
+    slide = np.eye(4)
+    slide[2, 3] = 0.02
+    for motion, expected in ((turn, 0.0), (slide, 0.02)):
+        out = _finish(Outcome(True, "none"), {}, False, link(np.eye(4)), link(motion @ closed), (closed, grasp_point))
+        assert out.slip_translation == pytest.approx(expected, abs=1e-6)
+        assert out.slip_rotation == pytest.approx(0.5 if motion is turn else 0.0, abs=1e-6)
+
+
 def test_very_low_friction_loses_the_grasp(panda, params):
     obj = box_model()
     o = simulate(obj, panda, face_grasp(panda, 0.05), 0.05, dict(params, friction=0.002), protocol_for(params, panda))

@@ -332,8 +332,8 @@ properties:
           high-accuracy reference went back to that, and all go away without PCM. The 2F-85 agrees
           with its reference less often without PCM (92% against 99%), so it keeps it.
       default_pcm: {type: boolean, default: true, description: "for grippers not named in pcm"}
-      position_iterations: {type: integer, minimum: 1, default: 50}
-      velocity_iterations: {type: integer, minimum: 0, default: 4}
+      position_iterations: {type: integer, minimum: 1, default: 20}
+      velocity_iterations: {type: integer, minimum: 0, default: 2}
       contact_offset: {type: number, exclusiveMinimum: 0, default: 0.002, description: "PhysX contact offset (m)"}
       max_depenetration_velocity: {type: number, exclusiveMinimum: 0, default: 2.0, description: "m/s at most at which PhysX pushes overlapping bodies apart (object and hand links). PhysX's default is unbounded: a finger that sinks into a part is then pushed out at once, which can eject the part or blow the step up (read as unstable), and which changes with the time step"}
       open_clearance: {type: number, minimum: 0, default: 0.005, description: "each finger starts this far outside the grasp width (m), as collide checked"}
@@ -344,7 +344,7 @@ properties:
       hand_damping: {type: number, minimum: 0, default: 2000.0}
       close_time: {type: number, exclusiveMinimum: 0, default: 0.4, description: "s to ramp the fingers closed (object gravity off)"}
       settle_time: {type: number, minimum: 0, default: 0.2, description: "s with gravity on before the perturbations"}
-      max_slip: {type: number, exclusiveMinimum: 0, default: 0.05, description: "m the object may move relative to the palm between closing and the end and still succeed (more: failure 'slipped')"}
+      max_slip: {type: number, exclusiveMinimum: 0, default: 0.05, description: "m the grasp point (the object point at the TCP when the hand closed) may move relative to the palm between closing and the end and still succeed (more: failure 'slipped')"}
       check_every: {type: integer, minimum: 1, default: 8, description: "contacts are checked every this many steps"}
       contact_grace: {type: number, minimum: 0, default: 0.05, description: "s without contact on both fingers before contact_throughout counts the grasp lost (shorter gaps are solver flicker)"}
       max_speed: {type: number, exclusiveMinimum: 0, default: 20.0, description: "object speed (m/s) above which the simulation is unstable"}

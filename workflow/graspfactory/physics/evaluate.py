@@ -19,7 +19,10 @@ Protocol (paper Section 3.3, Algorithm 1 step 3), for one grasp in a fresh scene
    and does not count) or ``between_at_end`` (Robotiq 2F-85:
    the object is still held between the pads at the end). Either way, an object that moved more
    than ``max_slip`` relative to the palm since closing is ``slipped``, not a success: it slid
-   through the fingers while touching them. A failure records the phase and time.
+   through the fingers while touching them. The slip is measured at the grasp point, the object
+   point that was at the TCP when the hand closed: a part that only turns about the grasp (a long
+   part pivoting between the pads) has not slid through the fingers, though its far end moves.
+   A failure records the phase and time.
    ``lost`` is dated from the start of the contact gap that ended the grasp (the last time both
    fingers touched), for either criterion, not from when the criterion noticed it.
 6. ``between_at_end`` need not run to the end to know a grasp is lost: once the object touches no
@@ -144,7 +147,7 @@ def simulate(obj: ObjectModel, gripper: Gripper, object_from_gripper: np.ndarray
     in_contact_since = None
     forces = []
     palm = hand.links["palm"]
-    palm_from_object_closed = None
+    palm_from_object_closed = grasp_point = None
     apart_since = None  # first check of the current run without contact on both fingers
     # while closing: whether both fingers touched at some check, and the first check of the gap since
     ever_both, closing_gap = False, None
@@ -233,6 +236,8 @@ def simulate(obj: ObjectModel, gripper: Gripper, object_from_gripper: np.ndarray
             in_contact_since = step
             apart_since = closing_gap
             palm_from_object_closed = np.linalg.inv(to_matrix(palm.entity.pose)) @ to_matrix(body.entity.pose)
+            # the grasp point: the TCP (pad centre between the fingers, palm frame) at closing
+            grasp_point = np.array([0.0, 0.0, float(gripper.tcp_z(out.closed_width)), 1.0])
         if step >= n_close:
             if both:
                 forces.append(force)
@@ -243,29 +248,33 @@ def simulate(obj: ObjectModel, gripper: Gripper, object_from_gripper: np.ndarray
                 # a contact gap shorter than the grace time is solver flicker, not a lost grasp
                 if criterion == "contact_throughout" and (step - apart_since) * dt >= grace:
                     return _finish(fail("lost", phase_at(apart_since), apart_since), traj, keep_trajectory, palm,
-                                   body, palm_from_object_closed, forces)
+                                   body, (palm_from_object_closed, grasp_point), forces)
                 if criterion == "between_at_end" and not any_contact and step < n_total - 1 and \
                         _gone(body, pivot[step + 1:], step, dt, g_z, reach):
                     return _finish(fail("lost", phase_at(apart_since), apart_since), traj, keep_trajectory, palm,
-                                   body, palm_from_object_closed, forces)
+                                   body, (palm_from_object_closed, grasp_point), forces)
     if criterion == "between_at_end" and apart_since is not None and not _between(hand, body, gripper):
         # the last check (at the last step) found no contact on both fingers, and the centre of mass
         # is not between the pads either
         return _finish(fail("lost", phase_at(apart_since), apart_since), traj, keep_trajectory, palm, body,
-                       palm_from_object_closed, forces)
+                       (palm_from_object_closed, grasp_point), forces)
     out.success = True
-    out = _finish(out, traj, keep_trajectory, palm, body, palm_from_object_closed, forces)
+    out = _finish(out, traj, keep_trajectory, palm, body, (palm_from_object_closed, grasp_point), forces)
     if out.slip_translation > params["max_slip"]:
         out.success = False
         out.failure, out.failure_phase, out.failure_time = "slipped", int(phase), n_total * dt
     return out
 
 
-def _finish(out, traj, keep, palm=None, body=None, palm_from_object_closed=None, forces=None):
-    if palm is not None and palm_from_object_closed is not None:
+def _finish(out, traj, keep, palm=None, body=None, closed=None, forces=None):
+    """``closed``: (palm_from_object at closing, grasp point in the palm frame, homogeneous)."""
+    if palm is not None and closed is not None and closed[0] is not None:
+        palm_from_object_closed, grasp_point = closed
         now = np.linalg.inv(to_matrix(palm.entity.pose)) @ to_matrix(body.entity.pose)
         rel = np.linalg.inv(palm_from_object_closed) @ now
-        out.slip_translation = float(np.linalg.norm(now[:3, 3] - palm_from_object_closed[:3, 3]))
+        # where the object point that was at the grasp point is now, in the palm frame
+        moved = now @ (np.linalg.inv(palm_from_object_closed) @ grasp_point)
+        out.slip_translation = float(np.linalg.norm(moved[:3] - grasp_point[:3]))
         out.slip_rotation = float(np.arccos(np.clip((np.trace(rel[:3, :3]) - 1) / 2, -1.0, 1.0)))
     if forces:
         out.mean_contact_force = float(np.mean(forces))
@@ -327,7 +336,7 @@ def _contacts(scene, finger_of: dict[str, int], dt) -> tuple[list[bool], float, 
         if k is not None:
             imp = 0.0
             for pt in pts:
-                x, y, z = (float(v) for v in pt.impulse)
+                x, y, z = pt.impulse.tolist()  # Python floats: twice as fast as float() on each
                 m = math.sqrt(x * x + y * y + z * z)
                 impulses.append(m)
                 imp += m
