@@ -250,7 +250,7 @@ def simulate(obj: ObjectModel, gripper: Gripper, object_from_gripper: np.ndarray
                     return _finish(fail("lost", phase_at(apart_since), apart_since), traj, keep_trajectory, palm,
                                    body, (palm_from_object_closed, grasp_point), forces)
                 if criterion == "between_at_end" and not any_contact and step < n_total - 1 and \
-                        _gone(body, pivot[step + 1:], step, dt, g_z, reach):
+                        _gone(body, pivot[step + 1:], dt, g_z, reach):
                     return _finish(fail("lost", phase_at(apart_since), apart_since), traj, keep_trajectory, palm,
                                    body, (palm_from_object_closed, grasp_point), forces)
     if criterion == "between_at_end" and apart_since is not None and not _between(hand, body, gripper):
@@ -289,7 +289,7 @@ def _finish(out, traj, keep, palm=None, body=None, closed=None, forces=None):
 _FREE_MARGIN = 0.02
 
 
-def _gone(body, pivot_ahead: np.ndarray, step: int, dt: float, g_z: float, reach: float) -> bool:
+def _gone(body, pivot_ahead: np.ndarray, dt: float, g_z: float, reach: float) -> bool:
     """Whether a free object (no contact now) stays farther than ``reach`` from the hand's pivot
     at every remaining step. With no contact, PhysX integrates the centre of mass by semi-implicit
     Euler (v += g dt, then x += v dt; no linear damping), so after k steps it is at

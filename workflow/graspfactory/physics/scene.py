@@ -241,9 +241,9 @@ def build_hand(scene: sapien.Scene, gripper: Gripper, world_from_gripper: np.nda
     for j in fingers:
         j.set_drive_target(float(q[names.index(j.name)]))
     # The hand is rigid about its pivot but for the fingers, whose points move by at most their
-    # travel: a prismatic finger closes by at most half the width; a 2F-85 pad translates (it keeps
-    # its orientation) along an arc of radius r, so by at most its chord, 2 r.
-    travel = 0.5 * width if kin["type"] == "prismatic" else 2.0 * r
+    # travel: a prismatic finger within its stroke, half the maximum width; a 2F-85 pad translates
+    # (it keeps its orientation) along an arc of radius r, so by at most its chord, 2 r.
+    travel = 0.5 * gripper.max_width if kin["type"] == "prismatic" else 2.0 * r
     reach = 0.0
     for name, lk in links.items():
         for sh in lk.get_collision_shapes():
