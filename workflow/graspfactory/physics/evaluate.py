@@ -294,13 +294,17 @@ def _gone(body, pivot_ahead: np.ndarray, dt: float, g_z: float, reach: float) ->
     at every remaining step. With no contact, PhysX integrates the centre of mass by semi-implicit
     Euler (v += g dt, then x += v dt; no linear damping), so after k steps it is at
     x0 + k dt v0 + k (k + 1) / 2 dt^2 g."""
-    ent = body.entity
-    com = to_matrix(ent.pose) @ np.append(np.asarray(body.cmass_local_pose.p, dtype=np.float64), 1.0)
     v = np.asarray(body.linear_velocity, dtype=np.float64)
     k = np.arange(1, len(pivot_ahead) + 1, dtype=np.float64)[:, None]
-    path = com[:3] + k * dt * v
+    path = _com_world(body) + k * dt * v
     path[:, 2:] += 0.5 * k * (k + 1) * dt * dt * g_z
     return bool(np.min(np.linalg.norm(path - pivot_ahead, axis=1)) > reach)
+
+
+def _com_world(body) -> np.ndarray:
+    """The object's centre of mass (as PhysX has it, from the convex parts) in the world frame."""
+    com = to_matrix(body.entity.pose) @ np.append(np.asarray(body.cmass_local_pose.p, dtype=np.float64), 1.0)
+    return com[:3]
 
 
 def _finger_index(hand) -> dict[str, int]:
@@ -356,8 +360,7 @@ def _opening(hand, gripper) -> float:
 def _between(hand, body, gripper) -> bool:
     """The object's centre of mass lies in the box between the two pads."""
     palm = to_matrix(hand.links["palm"].entity.pose)
-    com_world = to_matrix(body.entity.pose) @ np.append(np.asarray(body.cmass_local_pose.p, dtype=np.float64), 1.0)
-    c = (np.linalg.inv(palm) @ com_world)[:3]
+    c = (np.linalg.inv(palm) @ np.append(_com_world(body), 1.0))[:3]
     w = _opening(hand, gripper)
     pad = gripper.spec["pad"]
     z = float(gripper.tcp_z(w))

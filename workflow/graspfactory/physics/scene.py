@@ -61,10 +61,9 @@ def axis_frame(axis) -> sapien.Pose:
 def pcm_for(params: dict, gripper_name: str) -> bool:
     """Whether PhysX's persistent contact manifolds are on for this gripper (labels stored before
     the setting existed used them)."""
-    pcm = params.get("pcm", True)
-    if isinstance(pcm, dict):
-        return bool(pcm.get(gripper_name, params.get("default_pcm", True)))
-    return bool(pcm)
+    if "pcm" not in params:
+        return True
+    return bool(params["pcm"].get(gripper_name, params["default_pcm"]))
 
 
 def configure(params: dict, pcm: bool = True) -> None:
