@@ -134,8 +134,9 @@ def test_between_at_end_stops_once_the_object_cannot_come_back(robotiq, params, 
     obj = box_model()
     p = dict(params, friction=0.01)
     prot = protocol_for(p, robotiq)
-    n_total = round((p["close_time"] + p["settle_time"] + sum(ph["duration"] for ph in prot["phases"])) / p["dt"])
     early = simulate(obj, robotiq, face_grasp(robotiq, 0.05), 0.05, p, prot, keep_trajectory=True)
+    n_close = int(np.sum(early.trajectory["phase"] == 0))
+    n_total = n_close + round((p["settle_time"] + sum(ph["duration"] for ph in prot["phases"])) / p["dt"])
     assert not early.success and early.failure == "lost", early
     assert len(early.trajectory["time"]) < n_total - 10  # stopped early
     assert early.failure_phase < len(prot["phases"]) + 1 and early.failure_time < early.trajectory["time"][-1]
@@ -144,6 +145,27 @@ def test_between_at_end_stops_once_the_object_cannot_come_back(robotiq, params, 
     assert len(full.trajectory["time"]) == n_total
     assert (full.success, full.failure, full.failure_phase, full.failure_time) == \
         (early.success, early.failure, early.failure_phase, early.failure_time)
+
+
+@pytest.mark.parametrize("grip", ["panda", "robotiq"])
+def test_closing_ends_once_the_grip_is_set(grip, params, request):
+    """Closing ends when both pads touch with the drives at their force limit for grip_hold; the
+    rest of the ramp would change nothing, so the grasp closes to the same width and squeezes as
+    hard as with the whole ramp (grip_hold null, as labels stored before the setting)."""
+    g = request.getfixturevalue(grip)
+    obj = box_model()
+    prot = protocol_for(params, g)
+    n_ramp = round(params["close_time"] / params["dt"])
+    runs = {}
+    for hold in (params["grip_hold"], None):
+        o = simulate(obj, g, face_grasp(g, 0.04), 0.04, dict(params, grip_hold=hold), prot, keep_trajectory=True)
+        assert o.success, (hold, o)
+        runs[hold] = (o, int(np.sum(o.trajectory["phase"] == 0)))
+    (set_, n_set), (full, n_full) = runs[params["grip_hold"]], runs[None]
+    assert n_full == n_ramp and n_set < n_ramp
+    assert n_set * params["dt"] >= params["grip_hold"]
+    assert set_.closed_width == pytest.approx(full.closed_width, abs=2e-4)
+    assert set_.mean_contact_force == pytest.approx(full.mean_contact_force, rel=0.05)
 
 
 def test_two_runs_identical_labels_and_states(panda, params):
@@ -229,3 +251,4 @@ def test_contact_manifolds_per_gripper(params, panda, robotiq):
     for on in (False, True):
         configure(params, on)
         assert px.get_scene_config().enable_pcm is on
+

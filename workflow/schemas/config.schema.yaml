@@ -342,7 +342,8 @@ properties:
       finger_armature: {type: number, minimum: 0, default: 0.0, description: "reflected drive inertia on each finger joint (kg; four-bar: kg m^2 per m^2 of bar length squared). The real fingers are driven through a gearbox, so their effective mass is far above the links'; it also conditions the contact solve"}
       hand_stiffness: {type: number, exclusiveMinimum: 0, default: 100000.0, description: "virtual hand joints' drive"}
       hand_damping: {type: number, minimum: 0, default: 2000.0}
-      close_time: {type: number, exclusiveMinimum: 0, default: 0.4, description: "s to ramp the fingers closed (object gravity off)"}
+      close_time: {type: number, exclusiveMinimum: 0, default: 0.4, description: "s to ramp the finger targets closed (object gravity off); closing ends sooner once the grip is set (grip_hold)"}
+      grip_hold: {type: [number, "null"], minimum: 0, default: 0.05, description: "s both pads must touch with every finger drive at its force limit before closing ends (the grip is set; the rest of the ramp would change nothing). null: the ramp always runs the whole close_time (labels stored before this setting were made so)"}
       settle_time: {type: number, minimum: 0, default: 0.2, description: "s with gravity on before the perturbations"}
       max_slip: {type: number, exclusiveMinimum: 0, default: 0.05, description: "m the grasp point (the object point at the TCP when the hand closed) may move relative to the palm between closing and the end and still succeed (more: failure 'slipped')"}
       check_every: {type: integer, minimum: 1, default: 8, description: "contacts are checked every this many steps"}

@@ -10,8 +10,13 @@ Protocol (paper Section 3.3, Algorithm 1 step 3), for one grasp in a fresh scene
    checked). If the object overlaps the hand beyond ``penetration_tolerance`` after the first
    step: ``initial_collision``.
 3. Close: the finger drive targets ramp past the closed limit over ``close_time``, force-limited to
-   the gripper's ``closing_force``; gravity is off for the object meanwhile. Both pads not in
-   contact at the end (for ``contact_grace`` or longer, or never during closing): ``no_contact``.
+   the gripper's ``closing_force``; gravity is off for the object meanwhile. Closing ends when the
+   grip is set: both pads touch and every finger drive has been at its force limit for
+   ``grip_hold`` (checked at the contact checks). From then on the ramp changes nothing (a drive
+   at its limit pushes with the limit wherever its target is), so the target jumps to its end
+   and the protocol goes on; a grip that never sets closes for the whole ``close_time``. Both pads
+   not in contact at the end of closing (for ``contact_grace`` or longer, or never during
+   closing): ``no_contact``.
 4. Gravity on, ``settle_time``, then the gripper's perturbation phases (config ``protocols``):
    smooth moves of the hand (lift, lower, rotations about world axes) and shakes.
 5. Success criterion per gripper: ``contact_throughout`` (Franka Panda: both fingers keep contact
@@ -38,6 +43,8 @@ deeper than ``max_penetration``) is labelled ``unstable``, never success.
 
 from __future__ import annotations
 
+import functools
+import json
 import math
 from dataclasses import dataclass, field
 
@@ -89,7 +96,14 @@ def _smooth(s: float) -> float:
 
 
 def hand_schedule(protocol: list[dict], dt: float) -> tuple[np.ndarray, np.ndarray]:
-    """Virtual joint targets per step for the perturbation phases, and the phase index per step."""
+    """Virtual joint targets per step for the perturbation phases, and the phase index per step
+    (read-only arrays, computed once per protocol and time step)."""
+    return _schedule(json.dumps(protocol, sort_keys=True), float(dt))
+
+
+@functools.lru_cache(maxsize=16)
+def _schedule(protocol_json: str, dt: float) -> tuple[np.ndarray, np.ndarray]:
+    protocol = json.loads(protocol_json)
     targets, phase = [], []
     current = np.zeros(len(VIRTUAL))
     for k, p in enumerate(protocol):
@@ -108,7 +122,9 @@ def hand_schedule(protocol: list[dict], dt: float) -> tuple[np.ndarray, np.ndarr
             targets.append(t)
             phase.append(k + 2)
         current = goal
-    return np.array(targets).reshape(-1, len(VIRTUAL)), np.array(phase, dtype=np.int64)
+    targets, phase = np.array(targets).reshape(-1, len(VIRTUAL)), np.array(phase, dtype=np.int64)
+    targets.flags.writeable = phase.flags.writeable = False
+    return targets, phase
 
 
 def world_from_gripper_start(gripper: Gripper, width: float) -> np.ndarray:
@@ -129,12 +145,18 @@ def simulate(obj: ObjectModel, gripper: Gripper, object_from_gripper: np.ndarray
     body = add_object(scene, obj.hulls, W_o, obj.mass, obj.volume, params)
     moves, move_phase = hand_schedule(protocol["phases"], dt)
     hand = build_hand(scene, gripper, W_g, open_width, params)
-    finger_of = _finger_index(hand)
+    finger_of = _finger_index(hand, body)
     closed_target = -0.01 if hand.kind == "prismatic" else gripper.spec["kinematics"]["q_max"] + 0.2
     start_targets = [float(j.get_drive_target()[0]) for j in hand.fingers]
-    n_close = max(1, int(round(params["close_time"] / dt)))
+    n_ramp = max(1, int(round(params["close_time"] / dt)))
     n_settle = max(1, int(round(params["settle_time"] / dt)))
-    n_total = n_close + n_settle + len(moves)
+    # closing ends early once the grip is set (see the module docstring, point 3); without the
+    # setting (labels stored before it existed) the ramp always runs its full length
+    hold = params.get("grip_hold")
+    grip = _GripTest(hand, start_targets, closed_target) if hold is not None else None
+    set_since = None  # first check of the current run with the grip set
+    n_close = n_ramp  # the number of closing steps, final once closing has ended
+    closing = True
     every = max(1, int(params["check_every"]))
     criterion = protocol["success"]
     traj = {"object": [], "links": [], "phase": [], "time": [], "force": []} if keep_trajectory else {}
@@ -165,21 +187,24 @@ def simulate(obj: ObjectModel, gripper: Gripper, object_from_gripper: np.ndarray
         return out
 
     # between_at_end: the hand's pivot per step (virtual x, y, z targets), to see when a free object
-    # can no longer come back (see the module docstring, point 6)
+    # can no longer come back (see the module docstring, point 6); set once closing has ended
     if criterion == "between_at_end":
-        pivot = np.concatenate([np.zeros((n_close + n_settle, 3)), moves[:, :3]])
         com_local = np.asarray(body.cmass_local_pose.p, dtype=np.float64)
         obj_radius = max(float(np.linalg.norm(h - com_local, axis=1).max()) for h in obj.hulls)
         reach = obj_radius + hand.reach + 2 * float(params["contact_offset"]) + _FREE_MARGIN
         g_z = -float(params["gravity"])
+    pivot = None
 
     ent = body.entity
     # per move step, only the virtual joints whose target changes are set (the others keep theirs)
     moving = [(hand.virtual[name], k) for k, name in enumerate(VIRTUAL) if np.any(moves[:, k] != 0)]
-    for step in range(n_total):
-        if step < n_close:
+    n_total = n_close + n_settle + len(moves)  # final once closing has ended
+    step = -1
+    while step + 1 < n_total:
+        step += 1
+        if closing:
             phase = 0
-            s = (step + 1) / n_close
+            s = (step + 1) / n_ramp
             for j, t0 in zip(hand.fingers, start_targets):
                 j.set_drive_target(t0 + (closed_target - t0) * s)
         elif step < n_close + n_settle:
@@ -193,19 +218,19 @@ def simulate(obj: ObjectModel, gripper: Gripper, object_from_gripper: np.ndarray
                 j.set_drive_target(float(moves[i, k]))
         scene.step()
         pose = ent.pose
-        p, q = pose.p, pose.q
-        v = body.linear_velocity
-        w = body.angular_velocity
-        speed = math.sqrt(float(v[0]) ** 2 + float(v[1]) ** 2 + float(v[2]) ** 2)
-        spin = math.sqrt(float(w[0]) ** 2 + float(w[1]) ** 2 + float(w[2]) ** 2)
+        p, q = pose.p.tolist(), pose.q.tolist()  # Python floats: cheaper than numpy scalars here
+        vx, vy, vz = body.linear_velocity.tolist()
+        wx, wy, wz = body.angular_velocity.tolist()
+        speed = math.sqrt(vx * vx + vy * vy + vz * vz)
+        spin = math.sqrt(wx * wx + wy * wy + wz * wz)
         if keep_trajectory:
-            traj["object"].append(np.concatenate([p, q]).astype(np.float64))
+            traj["object"].append(np.array(p + q, dtype=np.float64))
             traj["links"].append(np.stack([np.concatenate([hand.links[n].entity.pose.p, hand.links[n].entity.pose.q])
                                            for n in shown]).astype(np.float64))
             traj["phase"].append(phase)
             traj["time"].append((step + 1) * dt)
         # a non-finite position, orientation or velocity makes the sum non-finite
-        if not math.isfinite(float(p.sum()) + float(q.sum()) + speed + spin) or speed > params["max_speed"]:
+        if not math.isfinite(sum(p) + sum(q) + speed + spin) or speed > params["max_speed"]:
             return _finish(fail("unstable", phase, step), traj, keep_trajectory)
         if phase == 0:
             out.motion_closing_linear += speed * dt
@@ -213,9 +238,9 @@ def simulate(obj: ObjectModel, gripper: Gripper, object_from_gripper: np.ndarray
         elif phase >= 2:
             out.motion_perturb_linear += speed * dt
             out.motion_perturb_angular += spin * dt
-        if step % every and step not in (0, n_close - 1, n_total - 1):
+        if step % every and step not in (0, n_total - 1) and not (closing and step == n_ramp - 1):
             continue
-        touching, force, deepest, any_contact = _contacts(scene, finger_of, dt)
+        touching, force, deepest, any_contact = _contacts(scene, body, finger_of, dt)
         if keep_trajectory:
             traj["force"].append((step * dt, force))
         if deepest < -params["max_penetration"]:
@@ -223,22 +248,36 @@ def simulate(obj: ObjectModel, gripper: Gripper, object_from_gripper: np.ndarray
         if step == 0 and deepest < -params["penetration_tolerance"]:
             return _finish(fail("initial_collision", phase, step), traj, keep_trajectory)
         both = all(touching)
-        if step < n_close:
+        if closing:
             if both:
                 ever_both, closing_gap = True, None
             elif closing_gap is None:
                 closing_gap = step
-        if step == n_close - 1:
-            out.closed_width = _opening(hand, gripper)
-            # as later on, a gap in contact shorter than the grace time is solver flicker
-            if not ever_both or (not both and (step - closing_gap) * dt >= grace):
-                return _finish(fail("no_contact", phase, step), traj, keep_trajectory)
-            in_contact_since = step
-            apart_since = closing_gap
-            palm_from_object_closed = np.linalg.inv(to_matrix(palm.entity.pose)) @ to_matrix(body.entity.pose)
-            # the grasp point: the TCP (pad centre between the fingers, palm frame) at closing
-            grasp_point = np.array([0.0, 0.0, float(gripper.tcp_z(out.closed_width)), 1.0])
-        if step >= n_close:
+            if grip is not None:
+                if both and grip.set():
+                    set_since = step if set_since is None else set_since
+                else:
+                    set_since = None
+            if step == n_ramp - 1 or (set_since is not None and (step - set_since) * dt >= hold):
+                # the grip is set (or the ramp is over): closing ends with this step; the drives
+                # stay at their force limit with the target at its end
+                closing = False
+                n_close = step + 1
+                n_total = n_close + n_settle + len(moves)
+                for j in hand.fingers:
+                    j.set_drive_target(closed_target)
+                if criterion == "between_at_end":
+                    pivot = np.concatenate([np.zeros((n_close + n_settle, 3)), moves[:, :3]])
+                out.closed_width = _opening(hand, gripper)
+                # as later on, a gap in contact shorter than the grace time is solver flicker
+                if not ever_both or (not both and (step - closing_gap) * dt >= grace):
+                    return _finish(fail("no_contact", phase, step), traj, keep_trajectory)
+                in_contact_since = step
+                apart_since = closing_gap
+                palm_from_object_closed = np.linalg.inv(to_matrix(palm.entity.pose)) @ to_matrix(body.entity.pose)
+                # the grasp point: the TCP (pad centre between the fingers, palm frame) at closing
+                grasp_point = np.array([0.0, 0.0, float(gripper.tcp_z(out.closed_width)), 1.0])
+        else:
             if both:
                 forces.append(force)
                 apart_since = None
@@ -301,19 +340,41 @@ def _gone(body, pivot_ahead: np.ndarray, dt: float, g_z: float, reach: float) ->
     return bool(np.min(np.linalg.norm(path - pivot_ahead, axis=1)) > reach)
 
 
+class _GripTest:
+    """Whether the grip is set: every finger drive is at its force limit in the closing direction
+    (stiffness x (target - position) - damping x velocity beyond the limit), so moving the target
+    further along its ramp would not change the force the fingers apply."""
+
+    def __init__(self, hand, start_targets, closed_target):
+        names = [j.name for j in hand.articulation.active_joints]
+        self.art = hand.articulation
+        self.fingers = [(j, names.index(j.name), 1.0 if closed_target > t0 else -1.0, float(j.stiffness),
+                         float(j.damping), float(j.force_limit)) for j, t0 in zip(hand.fingers, start_targets)]
+
+    def set(self) -> bool:
+        q, qd = self.art.qpos.tolist(), self.art.qvel.tolist()
+        return all(sign * (k * (float(j.get_drive_target()[0]) - q[i]) - d * qd[i]) >= limit
+                   for j, i, sign, k, d, limit in self.fingers)
+
+
 def _com_world(body) -> np.ndarray:
     """The object's centre of mass (as PhysX has it, from the convex parts) in the world frame."""
     com = to_matrix(body.entity.pose) @ np.append(np.asarray(body.cmass_local_pose.p, dtype=np.float64), 1.0)
     return com[:3]
 
 
-def _finger_index(hand) -> dict[str, int]:
-    """Entity name -> finger (0 left, 1 right) for the links that count as each finger."""
-    return {n: k for k, side in enumerate(("left", "right")) for n in hand.links
-            if n.startswith(side) and not n.endswith("driver")}
+def _finger_index(hand, body) -> dict[int, int]:
+    """id of each link component that counts as a finger -> finger (0 left, 1 right); -1 for the
+    hand's other links. The ids are those of the Python objects SAPIEN hands back for the
+    components in contacts (the same objects, as long as ``hand`` and ``body`` hold them)."""
+    index = {id(lk): -1 for lk in hand.links.values()}
+    index.update({id(hand.links[n]): k for k, side in enumerate(("left", "right")) for n in hand.links
+                  if n.startswith(side) and not n.endswith("driver")})
+    index[id(body)] = -2
+    return index
 
 
-def _contacts(scene, finger_of: dict[str, int], dt) -> tuple[list[bool], float, float, bool]:
+def _contacts(scene, body, finger_of: dict[int, int], dt) -> tuple[list[bool], float, float, bool]:
     """Which fingers touch the object (a contact with impulse, or one within 0.1 mm), the total
     normal force on the object from the fingers, the deepest separation (negative = penetration)
     of any contact with the object, and whether the object has any contact point at all (with any
@@ -321,31 +382,35 @@ def _contacts(scene, finger_of: dict[str, int], dt) -> tuple[list[bool], float, 
     from run to run, so the force is an exactly rounded sum (the same for any order)."""
     touching = [False, False]
     impulses, deepest, any_contact = [], math.inf, False
+    sqrt = math.sqrt
     for c in scene.get_contacts():
         b0, b1 = c.bodies
-        a, b = b0.entity.name, b1.entity.name
-        if a == "object":
-            other = b
-        elif b == "object":
-            other = a
+        if b0 is body:
+            other = b1
+        elif b1 is body:
+            other = b0
         else:
             continue
         pts = c.points
         if not pts:
             continue
         any_contact = True
-        sep = min(pt.separation for pt in pts)
+        k = finger_of.get(id(other), -1)
+        if k < 0:
+            deepest = min(deepest, min(pt.separation for pt in pts))
+            continue
+        imp, sep = 0.0, math.inf
+        for pt in pts:
+            d = pt.separation
+            if d < sep:
+                sep = d
+            x, y, z = pt.impulse.tolist()  # Python floats: twice as fast as float() on each
+            m = sqrt(x * x + y * y + z * z)
+            impulses.append(m)
+            imp += m
         deepest = min(deepest, sep)
-        k = finger_of.get(other)
-        if k is not None:
-            imp = 0.0
-            for pt in pts:
-                x, y, z = pt.impulse.tolist()  # Python floats: twice as fast as float() on each
-                m = math.sqrt(x * x + y * y + z * z)
-                impulses.append(m)
-                imp += m
-            if imp > 0 or sep <= 1e-4:
-                touching[k] = True
+        if imp > 0 or sep <= 1e-4:
+            touching[k] = True
     return touching, math.fsum(impulses) / dt, (deepest if math.isfinite(deepest) else 0.0), any_contact
 
 

@@ -21,6 +21,7 @@ drive targets. Gravity is off for every hand link (the drives need not hold it u
 
 from __future__ import annotations
 
+import functools
 from dataclasses import dataclass
 
 import numpy as np
@@ -46,6 +47,12 @@ def to_matrix(p: sapien.Pose) -> np.ndarray:
 
 def axis_frame(axis) -> sapien.Pose:
     """A joint frame whose x axis (SAPIEN's joint axis) is ``axis``."""
+    p, q = _axis_frame(tuple(float(x) for x in axis))
+    return sapien.Pose(p, q)
+
+
+@functools.lru_cache(maxsize=64)
+def _axis_frame(axis: tuple) -> tuple[np.ndarray, np.ndarray]:
     a = np.asarray(axis, dtype=np.float64)
     a = a / np.linalg.norm(a)
     x = np.array([1.0, 0.0, 0.0])
@@ -55,7 +62,15 @@ def axis_frame(axis) -> sapien.Pose:
         Rotation.from_euler("z", np.pi).as_matrix() if s < 1e-12 else Rotation.from_rotvec(v / s * np.arctan2(s, c)).as_matrix())
     T = np.eye(4)
     T[:3, :3] = rot
-    return to_pose(T)
+    pose = to_pose(T)
+    return pose.p, pose.q
+
+
+def per_gripper(params: dict, key: str, gripper_name: str):
+    """A setting that may be given per gripper: a mapping gripper -> value (grippers it does not
+    name take ``default_<key>``) or one value for all."""
+    v = params[key]
+    return v.get(gripper_name, params[f"default_{key}"]) if isinstance(v, dict) else v
 
 
 def pcm_for(params: dict, gripper_name: str) -> bool:
@@ -63,7 +78,7 @@ def pcm_for(params: dict, gripper_name: str) -> bool:
     the setting existed used them)."""
     if "pcm" not in params:
         return True
-    return bool(params["pcm"].get(gripper_name, params["default_pcm"]))
+    return bool(per_gripper(params, "pcm", gripper_name))
 
 
 def configure(params: dict, pcm: bool = True) -> None:

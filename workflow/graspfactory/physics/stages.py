@@ -16,6 +16,7 @@ from ..stage import read_mesh, run_stage
 from ..store import Array, read_arrays, read_meta
 from .decompose import decompose, hull_arrays, read_hulls
 from .evaluate import FAILURES, ObjectModel, Outcome, phase_names, simulate
+from .scene import per_gripper
 
 LABEL_FIELDS = ("failure_phase", "failure_time", "closed_width", "slip_translation", "slip_rotation",
                 "motion_closing_linear", "motion_closing_angular", "motion_perturb_linear",
@@ -135,7 +136,7 @@ def run_evaluate(clusters: str, grasps: str, convex: str, mesh_store: str, gripp
     def compute():
         reps = read_arrays(clusters, ["representatives"])["representatives"]
         g = read_arrays(grasps, ["object_from_gripper", "width"])
-        k = int(params["max_grasps"].get(gripper.name, params["default_max_grasps"]))
+        k = int(per_gripper(params, "max_grasps", gripper.name))
         chosen = reps[choose(len(reps), k, seeds.rng_for(config_seed, object_id, "evaluate", gripper.name))]
         obj = object_model(convex, mesh_store, params)
         poses, widths = g["object_from_gripper"][chosen], g["width"][chosen]
