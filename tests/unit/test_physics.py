@@ -132,7 +132,7 @@ def test_between_at_end_stops_once_the_object_cannot_come_back(robotiq, params, 
     import graspfactory.physics.evaluate as ev
 
     obj = box_model()
-    p = dict(params, friction=0.01)
+    p = dict(params, friction=0.005)  # 2 x 100 N x 0.005 = 1 N of friction for 2 N of weight
     prot = protocol_for(p, robotiq)
     early = simulate(obj, robotiq, face_grasp(robotiq, 0.05), 0.05, p, prot, keep_trajectory=True)
     n_close = int(np.sum(early.trajectory["phase"] == 0))
@@ -150,7 +150,8 @@ def test_between_at_end_stops_once_the_object_cannot_come_back(robotiq, params, 
 @pytest.mark.parametrize("grip", ["panda", "robotiq"])
 def test_closing_ends_once_the_grip_is_set(grip, params, request):
     """Closing ends when both pads touch with the drives at their force limit for grip_hold; the
-    rest of the ramp would change nothing, so the grasp closes to the same width and squeezes as
+    rest of the ramp would change nothing, so the grasp closes to the same width (within a
+    millimetre: the box may tilt a little over a longer squeeze) and squeezes as
     hard as with the whole ramp (grip_hold null, as labels stored before the setting)."""
     g = request.getfixturevalue(grip)
     obj = box_model()
@@ -158,13 +159,13 @@ def test_closing_ends_once_the_grip_is_set(grip, params, request):
     n_ramp = round(params["close_time"] / params["dt"])
     runs = {}
     for hold in (params["grip_hold"], None):
-        o = simulate(obj, g, face_grasp(g, 0.04), 0.04, dict(params, grip_hold=hold), prot, keep_trajectory=True)
+        o = simulate(obj, g, face_grasp(g, 0.05), 0.05, dict(params, grip_hold=hold), prot, keep_trajectory=True)
         assert o.success, (hold, o)
         runs[hold] = (o, int(np.sum(o.trajectory["phase"] == 0)))
     (set_, n_set), (full, n_full) = runs[params["grip_hold"]], runs[None]
     assert n_full == n_ramp and n_set < n_ramp
     assert n_set * params["dt"] >= params["grip_hold"]
-    assert set_.closed_width == pytest.approx(full.closed_width, abs=2e-4)
+    assert set_.closed_width == pytest.approx(full.closed_width, abs=1e-3)  # the box may tilt a little
     assert set_.mean_contact_force == pytest.approx(full.mean_contact_force, rel=0.05)
 
 

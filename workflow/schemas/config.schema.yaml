@@ -332,14 +332,14 @@ properties:
           high-accuracy reference went back to that, and all go away without PCM. The 2F-85 agrees
           with its reference less often without PCM (92% against 99%), so it keeps it.
       default_pcm: {type: boolean, default: true, description: "for grippers not named in pcm"}
-      position_iterations: {type: integer, minimum: 1, default: 20}
+      position_iterations: {type: integer, minimum: 1, default: 15}
       velocity_iterations: {type: integer, minimum: 0, default: 2}
-      contact_offset: {type: number, exclusiveMinimum: 0, default: 0.002, description: "PhysX contact offset (m)"}
+      contact_offset: {type: number, exclusiveMinimum: 0, default: 0.001, description: "PhysX contact offset (m) of every shape: two shapes get contacts once they are within the sum of their offsets, touching or not, and the solver pays for each such contact point. At 2 mm, half of the contacts on finely decomposed parts carried no force (up to 23 pairs per finger on the bearing); 1 mm is still several times the largest relative motion per step (the fingers close at under 0.15 m/s, 0.6 mm a step)"}
       max_depenetration_velocity: {type: number, exclusiveMinimum: 0, default: 2.0, description: "m/s at most at which PhysX pushes overlapping bodies apart (object and hand links). PhysX's default is unbounded: a finger that sinks into a part is then pushed out at once, which can eject the part or blow the step up (read as unstable), and which changes with the time step"}
       open_clearance: {type: number, minimum: 0, default: 0.005, description: "each finger starts this far outside the grasp width (m), as collide checked"}
       finger_stiffness: {type: number, exclusiveMinimum: 0, default: 10000.0, description: "finger position drive (N/m; four-bar: scaled by the bar length squared)"}
       finger_damping: {type: number, minimum: 0, default: 100.0}
-      finger_armature: {type: number, minimum: 0, default: 0.0, description: "reflected drive inertia on each finger joint (kg; four-bar: kg m^2 per m^2 of bar length squared). The real fingers are driven through a gearbox, so their effective mass is far above the links'; it also conditions the contact solve"}
+      finger_armature: {type: number, minimum: 0, default: 1.0, description: "reflected drive inertia on each finger joint (kg; four-bar: kg m^2 per m^2 of bar length squared). The real fingers are driven through a gearbox, so their effective mass is far above the links'. Without it the 2F-85's drivers chattered at +-10 rad/s about a still position (its tendon-coupled links weigh 20-30 g) and squeezed some parts with 1-5 kN for a 100 N grip; with 1.0 the chatter and the spikes are gone (mean grip force at most 343 N in its high-accuracy reference, against 5.2 kN)"}
       hand_stiffness: {type: number, exclusiveMinimum: 0, default: 100000.0, description: "virtual hand joints' drive"}
       hand_damping: {type: number, minimum: 0, default: 2000.0}
       close_time: {type: number, exclusiveMinimum: 0, default: 0.4, description: "s to ramp the finger targets closed (object gravity off); closing ends sooner once the grip is set (grip_hold)"}
