@@ -308,12 +308,12 @@ properties:
       max_grasps:
         type: object
         additionalProperties: {type: integer, minimum: 0}
-        default: {franka_panda: 60, robotiq_2f85: 60}
+        default: {franka_panda: 200, robotiq_2f85: 200}
         description: >
           Representatives evaluated per object and gripper (a seeded random subset when there are
           more). The default lets the whole default run finish in under 20 minutes on 2 cores;
           config.paper.yaml has the paper's 2000 and 5000.
-      default_max_grasps: {type: integer, minimum: 0, default: 60}
+      default_max_grasps: {type: integer, minimum: 0, default: 200}
       mass: {type: [number, "null"], exclusiveMinimum: 0, default: 0.2, description: "object mass (kg), the same for every object as in the paper; null = from density"}
       density: {type: number, exclusiveMinimum: 0, default: 1000, description: "kg/m^3, used when mass is null"}
       friction: {type: number, minimum: 0, default: 1.0, description: "static = dynamic friction of object and pads"}

@@ -85,7 +85,9 @@ def evaluate_grasps(obj: ObjectModel, gripper: Gripper, poses: np.ndarray, width
         return [_one(t) for t in tasks]
     with ProcessPoolExecutor(max_workers=workers, mp_context=mp.get_context("fork"),
                              initializer=_init, initargs=(obj, gripper, params, protocol, keep_trajectory)) as ex:
-        return list(ex.map(_one, tasks, chunksize=max(1, len(tasks) // (4 * workers))))
+        # one grasp per task: a grasp takes 0.05-0.3 s, far above the cost of handing it over, and
+        # larger chunks left workers idle at the end of a job
+        return list(ex.map(_one, tasks, chunksize=1))
 
 
 def outcome_arrays(outcomes: list[Outcome], protocol: dict) -> dict[str, Array]:
