@@ -4,6 +4,9 @@ Runs the whole workflow (README's first command, without the install) in a fresh
 bench/out/throughput/, with ``--cores N``, then reads Snakemake's per-job benchmark files
 (results/benchmarks/<rule>/...tsv: wall seconds, CPU seconds, peak memory) and the evaluation
 stores (how many grasps each job simulated). ``--from DIR`` reads an existing run instead.
+``--paper-job OBJECT`` then also runs that object's evaluate job at the paper's counts (2,000 Panda,
+5,000 2F-85 grasps), as Snakemake runs it (the CLI, ``--threads`` = cores), so the per-job
+start-up, loading and recordings are spread over as many grasps as at the paper's scale.
 
 Figures:
 - per stage: jobs, wall seconds per job, core-seconds per job (wall x threads) and CPU seconds,
@@ -11,17 +14,18 @@ Figures:
 - end to end: the run's wall time and objects per hour per core (cores x wall);
 - evaluation: grasps simulated per second per core (labels plus the recordings' re-simulations);
 - projection: core-hours for the paper's 33,710 objects at 2,000 (Panda) + 5,000 (2F-85)
-  evaluated grasps each, from these figures.
+  evaluated grasps each, from these figures (and from the paper-count job's rate, if run).
 
-    python bench/bench_throughput.py [--cores 2] [--from results_dir]
+    python bench/bench_throughput.py [--cores 2] [--from run_dir] [--paper-job hanger] [--name throughput]
 
-Prints tables and writes bench/out/throughput.json.
+Prints tables and writes bench/out/<name>.json.
 """
 
 from __future__ import annotations
 
 import argparse
 import csv
+import json
 import os
 import shutil
 import subprocess
@@ -60,6 +64,40 @@ def run_workflow(workdir: Path, cores: int) -> float:
     return wall
 
 
+def paper_job(workdir: Path, object_id: str, cores: int) -> list[dict]:
+    """One object's evaluate job per gripper at the paper's counts, through the CLI as the workflow
+    runs it; wall seconds and grasps per second per core (wall x cores)."""
+    cfg = load_config()
+    res = workdir / "results"
+    exe = Path(sys.executable).parent / "graspfactory"
+    out = workdir / "paper_job"
+    rows = []
+    for g, n in PAPER_GRASPS.items():
+        params = dict(cfg["evaluate"], max_grasps={g: n})
+        d = out / g / object_id
+        if d.exists():
+            shutil.rmtree(d)
+        d.mkdir(parents=True)
+        cmd = [str(exe), "evaluate", "--clusters", str(res / "grasps" / g / object_id / "clusters.zarr"),
+               "--grasps", str(res / "grasps" / g / object_id / "collision_free.zarr"),
+               "--convex", str(res / "objects" / object_id / "convex.zarr"),
+               "--mesh", str(res / "objects" / object_id / "repair.zarr"),
+               "--gripper", str(REPO / "data/grippers" / g / "gripper.yaml"), "--object", object_id,
+               "--out", str(d / "eval.zarr"), "--recording", str(d / "eval.rrd"), "--threads", str(cores),
+               "--params", json.dumps(params), "--seed", str(cfg["seed"])]
+        print(f"paper-count job: {g} {object_id}, {n} grasps, --threads {cores} ...", flush=True)
+        t = time.perf_counter()
+        p = subprocess.run(cmd, capture_output=True, text=True)
+        wall = time.perf_counter() - t
+        if p.returncode != 0:
+            raise SystemExit(f"paper-count job failed:\n{p.stderr[-3000:]}")
+        m = read_meta(d / "eval.zarr")
+        k = m["record"]["evaluated"]
+        rows.append({"gripper": g, "object": object_id, "grasps": k, "wall_s": wall,
+                     "grasps_per_s_per_core": k / (wall * cores)})
+    return rows
+
+
 def read_benchmarks(results: Path) -> dict[str, list[dict]]:
     out: dict[str, list[dict]] = {}
     for f in sorted((results / "benchmarks").rglob("*.tsv")):
@@ -82,6 +120,8 @@ def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("--cores", type=int, default=os.cpu_count() or 2)
     ap.add_argument("--from", dest="source", help="an existing run's working folder (holding results/)")
+    ap.add_argument("--paper-job", metavar="OBJECT", help="also time OBJECT's evaluate jobs at the paper's counts")
+    ap.add_argument("--name", default="throughput", help="name of the JSON written under bench/out/")
     args = ap.parse_args()
     if args.source:
         workdir, wall = Path(args.source), None
@@ -145,10 +185,24 @@ def main():
             "days_on_1000_cores": (eval_core_h + other_core_h) / 1000 / 24,
             "cores_for_65_grasps_per_s": 65 / grasps_per_s_core,
         }
+    if args.paper_job:
+        jobs = paper_job(workdir, args.paper_job, args.cores)
+        print(table(jobs, ["gripper", "object", "grasps", "wall_s", "grasps_per_s_per_core"]))
+        rate = sum(j["grasps"] for j in jobs) / sum(j["grasps"] / j["grasps_per_s_per_core"] for j in jobs)
+        eval_core_h = grasps_paper / rate / 3600
+        other_core_h = PAPER_OBJECTS * non_eval_core_s / 3600
+        summary["paper_job"] = jobs
+        summary["projection_paper_job"] = {
+            "grasps_per_s_per_core": rate, "evaluate_core_hours": eval_core_h,
+            "total_core_hours": eval_core_h + other_core_h,
+            "days_on_1000_cores": (eval_core_h + other_core_h) / 1000 / 24,
+            "grasps_per_s_on_8_cores": 8 * rate, "cores_for_65_grasps_per_s": 65 / rate,
+        }
     srows = [{"figure": k, "value": v} for k, v in summary.items() if not isinstance(v, (dict, list, str))]
-    srows += [{"figure": f"projection.{k}", "value": v} for k, v in summary.get("projection", {}).items()]
+    for key in ("projection", "projection_paper_job"):
+        srows += [{"figure": f"{key}.{k}", "value": v} for k, v in summary.get(key, {}).items()]
     print(table(srows, ["figure", "value"]))
-    print("json:", write_json("throughput", {"stages": rows, **summary}))
+    print("json:", write_json(args.name, {"stages": rows, **summary}))
 
 
 if __name__ == "__main__":
