@@ -145,7 +145,7 @@ def simulate(obj: ObjectModel, gripper: Gripper, object_from_gripper: np.ndarray
     body = add_object(scene, obj.hulls, W_o, obj.mass, obj.volume, params)
     moves, move_phase = hand_schedule(protocol["phases"], dt)
     hand = build_hand(scene, gripper, W_g, open_width, params)
-    finger_of = _finger_index(hand, body)
+    finger_of = _finger_index(hand)
     closed_target = -0.01 if hand.kind == "prismatic" else gripper.spec["kinematics"]["q_max"] + 0.2
     start_targets = [float(j.get_drive_target()[0]) for j in hand.fingers]
     n_ramp = max(1, int(round(params["close_time"] / dt)))
@@ -363,15 +363,12 @@ def _com_world(body) -> np.ndarray:
     return com[:3]
 
 
-def _finger_index(hand, body) -> dict[int, int]:
-    """id of each link component that counts as a finger -> finger (0 left, 1 right); -1 for the
-    hand's other links. The ids are those of the Python objects SAPIEN hands back for the
-    components in contacts (the same objects, as long as ``hand`` and ``body`` hold them)."""
-    index = {id(lk): -1 for lk in hand.links.values()}
-    index.update({id(hand.links[n]): k for k, side in enumerate(("left", "right")) for n in hand.links
-                  if n.startswith(side) and not n.endswith("driver")})
-    index[id(body)] = -2
-    return index
+def _finger_index(hand) -> dict[int, int]:
+    """id of each link component that counts as a finger -> finger (0 left, 1 right). The ids are
+    those of the Python objects SAPIEN hands back for the components in contacts (the same
+    objects, as long as ``hand`` holds them)."""
+    return {id(hand.links[n]): k for k, side in enumerate(("left", "right")) for n in hand.links
+            if n.startswith(side) and not n.endswith("driver")}
 
 
 def _contacts(scene, body, finger_of: dict[int, int], dt) -> tuple[list[bool], float, float, bool]:
