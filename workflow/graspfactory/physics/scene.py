@@ -67,10 +67,9 @@ def _axis_frame(axis: tuple) -> tuple[np.ndarray, np.ndarray]:
 
 
 def per_gripper(params: dict, key: str, gripper_name: str):
-    """A setting that may be given per gripper: a mapping gripper -> value (grippers it does not
-    name take ``default_<key>``) or one value for all."""
-    v = params[key]
-    return v.get(gripper_name, params[f"default_{key}"]) if isinstance(v, dict) else v
+    """A per-gripper setting (a mapping gripper -> value); grippers it does not name take
+    ``default_<key>``."""
+    return params[key].get(gripper_name, params[f"default_{key}"])
 
 
 def pcm_for(params: dict, gripper_name: str) -> bool:
