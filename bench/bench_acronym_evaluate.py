@@ -6,9 +6,25 @@ mesh scale, density and friction come from the file, every grasp starts fully op
 Reports agreement, balanced accuracy (mean of the recall on ACRONYM's successes and on its
 failures) and the confusion matrix. Targets: agreement >= 0.80, balanced accuracy >= 0.75.
 
-    python bench/bench_acronym_evaluate.py [--limit 2000] [--threads 2] [--config FILE]
+Then, to explain the disagreements, per object (``breakdown``; ours and FleX's success rates):
 
-Prints a table and writes bench/out/acronym_evaluate.json (and the eval stores under bench/out/).
+- by the width our fingers closed to;
+- by where the contact falls on the pad, per width band: the contact patch is estimated from the
+  mesh (its points within 0.5 mm of the outermost point in each finger's footprint, in the hand
+  frame at the grasp), binned by its centroid's distance from the pad's centre line (|y|) and from
+  the fingertip;
+- by the lever arm of gravity about the closing axis (distance from the centre of mass to it);
+- what a criterion on turning in the hand (our success and ``slip_rotation`` under a threshold)
+  would score, for a few thresholds. This is a diagnosis, not a setting: the evaluator has no such
+  criterion, and choosing its threshold from these labels would be fitting to them.
+
+    python bench/bench_acronym_evaluate.py [--limit 2000] [--threads 2] [--config FILE]
+                                           [--friction MU] [--name NAME] [--analyse-only RUN]
+
+``--friction`` replaces the files' friction (a diagnosis too: the issue asks for the files' own
+settings). ``--analyse-only RUN`` reads the eval stores of the earlier run named RUN under bench/out/
+instead of simulating. Prints tables and writes bench/out/NAME.json (default acronym_evaluate; and the eval
+stores under bench/out/).
 """
 
 from __future__ import annotations
@@ -19,14 +35,125 @@ import time
 from pathlib import Path
 
 import h5py
+import numpy as np
+import trimesh
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 from _common import OUT, table, write_json  # noqa: E402
 
+from graspfactory.grippers import load_gripper  # noqa: E402
 from graspfactory.physics.external import evaluate_external  # noqa: E402
+from graspfactory.store import read_arrays  # noqa: E402
 
 REPO = Path(__file__).resolve().parent.parent
 ACRONYM = REPO.parent / "shared" / "validation" / "acronym"
+PANDA = REPO / "data/grippers/franka_panda"
+
+WIDTH_BANDS = [(0.0, 0.01), (0.01, 0.03), (0.03, 0.06), (0.06, 0.09)]  # m, closed width
+Y_BINS = [0.0, 0.003, 0.006, 0.008, 0.0105]  # m, contact centroid from the pad's centre line
+TIP_BINS = [0.0, 0.002, 0.005, 0.009, 0.054]  # m, contact centroid below the fingertip
+ARM_BINS = [0.0, 0.02, 0.04, 0.06, 0.08, 0.1, 1.0]  # m, centre of mass from the closing axis
+ROT_THRESHOLDS = [0.01, 0.02, 0.05, 0.1, 0.2]  # rad
+
+
+def _rates(mask, ours, flex) -> dict:
+    n = int(mask.sum())
+    return {"n": n, "flex": float(flex[mask].mean()) if n else None, "ours": float(ours[mask].mean()) if n else None}
+
+
+def _scores(pred, ref) -> dict:
+    tp, tn = int((pred & ref).sum()), int((~pred & ~ref).sum())
+    fp, fn = int((pred & ~ref).sum()), int((~pred & ref).sum())
+    return {"agreement": float((pred == ref).mean()),
+            "balanced_accuracy": 0.5 * (tp / max(tp + fn, 1) + tn / max(tn + fp, 1))}
+
+
+def contact_on_pad(mesh: trimesh.Trimesh, poses: np.ndarray, gripper) -> tuple[np.ndarray, np.ndarray]:
+    """Per grasp, where the object meets the pads (hand frame, fingers closed onto it).
+
+    For each finger, the mesh points (edges subdivided to 2 mm) inside the finger's footprint
+    (|y| within the finger's half width, z from the finger base to the fingertip) nearest that
+    finger along x, within 0.5 mm of the outermost one, are the contact patch. Returns the larger
+    |y| of the two patch centroids and the smaller distance of a centroid below the fingertip
+    (NaN where a finger's footprint holds no part of the object).
+    """
+    spec = gripper.spec
+    tip = float(gripper.tcp_z(gripper.max_width)) + 0.5 * spec["pad"]["length"]
+    half_w, base = 0.5 * spec["finger"]["width"], spec["finger"]["base_z"]
+    pts = mesh.subdivide_to_size(0.002).vertices
+    y_off, below_tip = np.full(len(poses), np.nan), np.full(len(poses), np.nan)
+    for i, T in enumerate(poses):
+        inv = np.linalg.inv(T)
+        P = pts @ inv[:3, :3].T + inv[:3, 3]
+        foot = P[(np.abs(P[:, 1]) <= half_w) & (P[:, 2] >= base) & (P[:, 2] <= tip)]
+        ys, ds = [], []
+        for sign in (1.0, -1.0):
+            side = foot[sign * foot[:, 0] > 0]
+            if not len(side):
+                continue
+            reach = sign * side[:, 0]
+            patch = side[reach > reach.max() - 0.0005]
+            ys.append(abs(patch[:, 1].mean()))
+            ds.append(tip - patch[:, 2].mean())
+        if len(ys) == 2:
+            y_off[i], below_tip[i] = max(ys), min(ds)
+    return y_off, below_tip
+
+
+def breakdown(h5: Path, store: Path, gripper) -> dict:
+    """Our labels and FleX's, side by side, by closed width, contact on the pad, lever arm, turn."""
+    with h5py.File(h5, "r") as f:
+        mesh = trimesh.load(ACRONYM / f["object/file"][()].decode(), force="mesh")
+        mesh.apply_scale(float(f["object/scale"][()]))
+        com = f["object/com"][()]
+    a = read_arrays(store, ["success", "reference_success", "closed_width", "slip_rotation", "object_from_gripper"])
+    ours, flex, width = a["success"].astype(bool), a["reference_success"].astype(bool), a["closed_width"]
+    poses = a["object_from_gripper"]
+    y_off, below_tip = contact_on_pad(mesh, poses, gripper)
+    tcp = poses[:, :3, 3] + poses[:, :3, 2] * float(gripper.tcp_z(gripper.max_width))
+    arm = np.linalg.norm(np.cross(com - tcp, poses[:, :3, 0]), axis=1)
+    out = {"by_width": [], "by_contact_on_pad": [], "by_lever_arm": [], "turn_criterion": []}
+    for lo, hi in WIDTH_BANDS:
+        band = (width >= lo) & (width < hi)
+        out["by_width"].append({"width_mm": [lo * 1e3, hi * 1e3], **_rates(band, ours, flex)})
+        cells = []
+        for y0, y1 in zip(Y_BINS[:-1], Y_BINS[1:]):
+            for d0, d1 in zip(TIP_BINS[:-1], TIP_BINS[1:]):
+                m = band & (y_off >= y0) & (y_off < y1) & (below_tip >= d0) & (below_tip < d1)
+                cells.append({"y_mm": [y0 * 1e3, y1 * 1e3], "below_tip_mm": [d0 * 1e3, d1 * 1e3], **_rates(m, ours, flex)})
+        out["by_contact_on_pad"].append({"width_mm": [lo * 1e3, hi * 1e3], "cells": cells})
+        arms = []
+        for r0, r1 in zip(ARM_BINS[:-1], ARM_BINS[1:]):
+            arms.append({"arm_mm": [r0 * 1e3, r1 * 1e3], **_rates(band & (arm >= r0) & (arm < r1), ours, flex)})
+        out["by_lever_arm"].append({"width_mm": [lo * 1e3, hi * 1e3], "bins": arms})
+    rot = np.nan_to_num(a["slip_rotation"], nan=np.inf)
+    for th in ROT_THRESHOLDS:
+        out["turn_criterion"].append({"max_turn_rad": th, **_scores(ours & (rot < th), flex)})
+    return out
+
+
+def _print_breakdown(name: str, b: dict) -> None:
+    print(f"\n{name}: success rates, ours / FleX (grasps)")
+    print(table([{"closed width (mm)": "%g-%g" % tuple(r["width_mm"]), "grasps": r["n"],
+                  "ours": r["ours"], "FleX": r["flex"]} for r in b["by_width"]],
+                ["closed width (mm)", "grasps", "ours", "FleX"]))
+    for band in b["by_contact_on_pad"]:
+        if not any(c["n"] for c in band["cells"]):
+            continue
+        print(f"  contact on the pad, closed width %g-%g mm: rows |y| from the centre line (mm), columns "
+              "distance below the fingertip (mm); ours / FleX (n)" % tuple(band["width_mm"]))
+        for y0 in Y_BINS[:-1]:
+            row = [c for c in band["cells"] if abs(c["y_mm"][0] - y0 * 1e3) < 1e-9]
+            cells = "  ".join(f"{c['ours']:.2f}/{c['flex']:.2f} ({c['n']:3d})" if c["n"] else f"{'-':>16}" for c in row)
+            print(f"    |y| {row[0]['y_mm'][0]:4.1f}-{row[0]['y_mm'][1]:4.1f}: {cells}")
+        print("    columns: " + ", ".join("%g-%g" % (d0 * 1e3, d1 * 1e3) for d0, d1 in zip(TIP_BINS[:-1], TIP_BINS[1:])))
+    for band in b["by_lever_arm"]:
+        bins = [x for x in band["bins"] if x["n"]]
+        if bins:
+            print("  lever arm of gravity about the closing axis (mm), closed width %g-%g mm: " % tuple(band["width_mm"])
+                  + ", ".join("%g-%g %.2f/%.2f (%d)" % (*x["arm_mm"], x["ours"], x["flex"], x["n"]) for x in bins))
+    print("  a turn-in-hand criterion would score (diagnosis only): " + ", ".join(
+        "< %g rad: %.3f / %.3f" % (t["max_turn_rad"], t["agreement"], t["balanced_accuracy"]) for t in b["turn_criterion"]))
 
 
 def main():
@@ -35,27 +162,41 @@ def main():
     ap.add_argument("--threads", type=int, default=2)
     ap.add_argument("--config", default=None, help="config file (default: the repository's config.yaml)")
     ap.add_argument("--name", default="acronym_evaluate", help="name of the JSON written under bench/out/")
+    ap.add_argument("--friction", type=float, default=None, help="replace the files' friction (diagnosis)")
+    ap.add_argument("--analyse-only", metavar="RUN", default=None,
+                    help="analyse the eval stores of the earlier run named RUN instead of simulating")
     args = ap.parse_args()
-    rows = []
+    panda = load_gripper(PANDA)
+    rows, breakdowns = [], {}
     for h5 in sorted((ACRONYM / "grasps").glob("*.h5")):
-        with h5py.File(h5, "r") as f:
-            mesh = ACRONYM / f["object/file"][()].decode()
-        ns = argparse.Namespace(grasps=str(h5), mesh=str(mesh), gripper=str(REPO / "data/grippers/franka_panda"),
-                                out=str(OUT / f"acronym_{h5.stem.split('_')[0]}_eval.zarr"), units=None,
-                                config=args.config, mass=None, density=None, friction=None, limit=args.limit,
-                                threads=args.threads)
-        t = time.perf_counter()
-        s = evaluate_external(ns)
-        dt = time.perf_counter() - t
-        ref = s["against_reference"]
-        rows.append({"object": h5.stem.split("_")[0], "grasps": s["evaluated"], "ours_success": s["success_rate"],
-                     "agreement": ref["agreement"], "balanced_accuracy": ref["balanced_accuracy"],
-                     **ref["confusion"], "failures": s["failures"], "seconds": dt, "mass_kg": s["mass_kg"]})
-    print(table(rows, ["object", "grasps", "ours_success", "agreement", "balanced_accuracy", "both_success",
-                       "both_failure", "ours_success_ref_failure", "ours_failure_ref_success", "seconds"]))
-    for r in rows:
-        print(r["object"], "our failure reasons:", r["failures"])
-    print("json:", write_json(args.name, {"rows": rows, "config": args.config}))
+        name = h5.stem.split("_")[0]
+        run = args.analyse_only or args.name
+        store = OUT / (f"acronym_{name}_eval.zarr" if run == "acronym_evaluate" else f"{run}_{name}_eval.zarr")
+        if args.analyse_only is None:
+            with h5py.File(h5, "r") as f:
+                mesh = ACRONYM / f["object/file"][()].decode()
+            ns = argparse.Namespace(grasps=str(h5), mesh=str(mesh), gripper=str(PANDA), out=str(store), units=None,
+                                    config=args.config, mass=None, density=None, friction=args.friction,
+                                    limit=args.limit, threads=args.threads)
+            t = time.perf_counter()
+            s = evaluate_external(ns)
+            dt = time.perf_counter() - t
+            ref = s["against_reference"]
+            rows.append({"object": name, "grasps": s["evaluated"], "ours_success": s["success_rate"],
+                         "agreement": ref["agreement"], "balanced_accuracy": ref["balanced_accuracy"],
+                         **ref["confusion"], "failures": s["failures"], "seconds": dt, "mass_kg": s["mass_kg"],
+                         "friction": s["friction"]})
+        breakdowns[name] = breakdown(h5, store, panda)
+    if rows:
+        print(table(rows, ["object", "grasps", "friction", "ours_success", "agreement", "balanced_accuracy",
+                           "both_success", "both_failure", "ours_success_ref_failure", "ours_failure_ref_success",
+                           "seconds"]))
+        for r in rows:
+            print(r["object"], "our failure reasons:", r["failures"])
+    for name, b in breakdowns.items():
+        _print_breakdown(name, b)
+    print("json:", write_json(args.name, {"rows": rows, "config": args.config, "friction": args.friction,
+                                          "breakdown": breakdowns}))
 
 
 if __name__ == "__main__":
