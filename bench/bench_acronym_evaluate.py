@@ -54,6 +54,8 @@ Y_BINS = [0.0, 0.003, 0.006, 0.008, 0.0105]  # m, contact centroid from the pad'
 TIP_BINS = [0.0, 0.002, 0.005, 0.009, 0.054]  # m, contact centroid below the fingertip
 ARM_BINS = [0.0, 0.02, 0.04, 0.06, 0.08, 0.1, 1.0]  # m, centre of mass from the closing axis
 ROT_THRESHOLDS = [0.01, 0.02, 0.05, 0.1, 0.2]  # rad
+CENTRE_Y, CENTRE_TIP = 0.006, (0.005, 0.009)  # m: a contact at the pad's centre (the TCP is 9.25 mm below the tip)
+EDGE_Y, EDGE_TIP = 0.008, 0.002  # m: a contact at the finger's edge or at the tip
 
 
 def _rates(mask, ours, flex) -> dict:
@@ -106,13 +108,14 @@ def breakdown(h5: Path, store: Path, gripper) -> dict:
         mesh = trimesh.load(ACRONYM / f["object/file"][()].decode(), force="mesh")
         mesh.apply_scale(float(f["object/scale"][()]))
         com = f["object/com"][()]
-    a = read_arrays(store, ["success", "reference_success", "closed_width", "slip_rotation", "object_from_gripper"])
+    a = read_arrays(store, ["success", "reference_success", "closed_width", "slip_rotation", "slip_translation",
+                            "object_from_gripper"])
     ours, flex, width = a["success"].astype(bool), a["reference_success"].astype(bool), a["closed_width"]
     poses = a["object_from_gripper"]
     y_off, below_tip = contact_on_pad(mesh, poses, gripper)
     tcp = poses[:, :3, 3] + poses[:, :3, 2] * float(gripper.tcp_z(gripper.max_width))
     arm = np.linalg.norm(np.cross(com - tcp, poses[:, :3, 0]), axis=1)
-    out = {"by_width": [], "by_contact_on_pad": [], "by_lever_arm": [], "turn_criterion": []}
+    out = {"by_width": [], "by_contact_on_pad": [], "by_lever_arm": [], "turn_criterion": [], "held_by_contact": []}
     for lo, hi in WIDTH_BANDS:
         band = (width >= lo) & (width < hi)
         out["by_width"].append({"width_mm": [lo * 1e3, hi * 1e3], **_rates(band, ours, flex)})
@@ -126,6 +129,16 @@ def breakdown(h5: Path, store: Path, gripper) -> dict:
         for r0, r1 in zip(ARM_BINS[:-1], ARM_BINS[1:]):
             arms.append({"arm_mm": [r0 * 1e3, r1 * 1e3], **_rates(band & (arm >= r0) & (arm < r1), ours, flex)})
         out["by_lever_arm"].append({"width_mm": [lo * 1e3, hi * 1e3], "bins": arms})
+        # how our successes sit in the hand: contact at the pad's centre against at its edge or tip
+        held = {}
+        for where, m in (("centre", (y_off < CENTRE_Y) & (below_tip >= CENTRE_TIP[0]) & (below_tip < CENTRE_TIP[1])),
+                         ("edge_or_tip", (y_off >= EDGE_Y) | (below_tip < EDGE_TIP))):
+            m = band & ours & m
+            held[where] = {"n": int(m.sum()), "flex": float(flex[m].mean()) if m.any() else None}
+            for key in ("slip_rotation", "slip_translation"):
+                v = a[key][m]
+                held[where][key] = {"median": float(np.median(v)), "p90": float(np.percentile(v, 90))} if m.any() else None
+        out["held_by_contact"].append({"width_mm": [lo * 1e3, hi * 1e3], **held})
     rot = np.nan_to_num(a["slip_rotation"], nan=np.inf)
     for th in ROT_THRESHOLDS:
         out["turn_criterion"].append({"max_turn_rad": th, **_scores(ours & (rot < th), flex)})
@@ -152,6 +165,15 @@ def _print_breakdown(name: str, b: dict) -> None:
         if bins:
             print("  lever arm of gravity about the closing axis (mm), closed width %g-%g mm: " % tuple(band["width_mm"])
                   + ", ".join("%g-%g %.2f/%.2f (%d)" % (*x["arm_mm"], x["ours"], x["flex"], x["n"]) for x in bins))
+    for band in b["held_by_contact"]:
+        c, e = band["centre"], band["edge_or_tip"]
+        if c["n"] and e["n"]:
+            print("  our successes at %g-%g mm, turn (rad) and slide (mm) in the hand, median / 90th percentile: "
+                  % tuple(band["width_mm"]) + "; ".join(
+                      "%s (%d, FleX %.2f) %.3f / %.3f rad, %.1f / %.1f mm" % (
+                          name, x["n"], x["flex"], x["slip_rotation"]["median"], x["slip_rotation"]["p90"],
+                          1e3 * x["slip_translation"]["median"], 1e3 * x["slip_translation"]["p90"])
+                      for name, x in (("pad centre", c), ("edge or tip", e))))
     print("  a turn-in-hand criterion would score (diagnosis only): " + ", ".join(
         "< %g rad: %.3f / %.3f" % (t["max_turn_rad"], t["agreement"], t["balanced_accuracy"]) for t in b["turn_criterion"]))
 
