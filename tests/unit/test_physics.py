@@ -216,6 +216,39 @@ def test_evaluate_any_grasp_file(tmp_path, panda):
     assert read_meta(tmp_path / "eval.zarr")["record"]["mass_kg"] == pytest.approx(0.2)
 
 
+def test_audit_of_an_evaluate_grasps_store(tmp_path, panda):
+    """`audit` rebuilds the object of an evaluate-grasps store from the mesh it names, reproduces a
+    success and a failure, writes their recordings, and says when a label does not reproduce."""
+    import argparse
+
+    import zarr
+
+    from graspfactory.physics.audit import audit
+    from graspfactory.physics.external import evaluate_external
+
+    mesh = tmp_path / "block.stl"
+    trimesh.creation.box((50.0, 30.0, 40.0)).export(mesh)
+    poses = np.stack([face_grasp(panda, 0.05), face_grasp(panda, 0.05, offset=(0, 0, -0.08))])
+    np.savez(tmp_path / "preds.npz", poses=poses, widths=np.array([0.05, 0.05]))
+    store = tmp_path / "eval.zarr"
+    evaluate_external(argparse.Namespace(grasps=str(tmp_path / "preds.npz"), mesh=str(mesh),
+                                         gripper=str(panda.path.parent), out=str(store), units="mm", config=None,
+                                         mass=0.2, density=None, friction=None, limit=None, threads=1))
+    for grasp in (0, 1):
+        out = tmp_path / f"audit-{grasp}.rrd"
+        assert audit(str(store), grasp, out=str(out))
+        assert out.stat().st_size > 0
+    # a stored label that the simulation does not give is reported, not confirmed
+    zarr.open_array(str(store / "success"), mode="r+")[0] = False
+    assert not audit(str(store), 0, out=str(tmp_path / "again.rrd"))
+    # the mesh moved: a clear error, and --mesh finds it
+    moved = tmp_path / "elsewhere.stl"
+    mesh.rename(moved)
+    with pytest.raises(SystemExit, match="block.stl"):
+        audit(str(store), 1, out=str(tmp_path / "x.rrd"))
+    assert audit(str(store), 1, out=str(tmp_path / "x.rrd"), mesh=str(moved))
+
+
 def test_depenetration_is_capped(params):
     """Two overlapping parts are pushed apart no faster than max_depenetration_velocity; with
     PhysX's own default (unbounded) a deep overlap is undone at once."""

@@ -70,11 +70,12 @@ def build_parser() -> argparse.ArgumentParser:
     e.add_argument("--threads", type=int, default=1, help="worker processes")
 
     a = sub.add_parser("audit", help="re-simulate one evaluated grasp, check its label, write its recording")
-    a.add_argument("eval", help="an eval.zarr (results/grasps/<gripper>/<object>/eval.zarr)")
+    a.add_argument("eval", help="an eval.zarr (results/grasps/<gripper>/<object>/eval.zarr, or evaluate-grasps' --out)")
     a.add_argument("grasp", type=int, help="row of the grasp in eval.zarr")
     a.add_argument("--gripper", help="gripper folder (default: data/grippers/<gripper of the store>)")
     a.add_argument("--out", help="recording to write (default: <eval>.audit-<grasp>.rrd)")
     a.add_argument("--view", action="store_true", help="open the rerun viewer (needs a display)")
+    a.add_argument("--mesh", help="for an evaluate-grasps store: the mesh, if not where the store says")
 
     x = sub.add_parser("evaluate-grasps", help="evaluate any grasp set with the same protocol")
     x.add_argument("--grasps", required=True, help="our Zarr store, ACRONYM HDF5, or .npz with poses (n,4,4) [+ widths]")
@@ -220,7 +221,7 @@ def _dispatch(args) -> int:
     if c == "audit":
         from .physics.audit import audit
 
-        ok = audit(args.eval, args.grasp, args.gripper, args.out, args.view)
+        ok = audit(args.eval, args.grasp, args.gripper, args.out, args.view, args.mesh)
         return 0 if ok else 1
     if c == "evaluate-grasps":
         from .physics.external import evaluate_external

@@ -21,23 +21,46 @@ def sibling_inputs(eval_store: Path, object_id: str) -> tuple[Path, Path]:
     return results / "objects" / object_id / "convex.zarr", results / "objects" / object_id / "repair.zarr"
 
 
+def _external_model(store: Path, meta: dict, mesh_path: str | None):
+    """The object of an ``evaluate-grasps`` store, rebuilt as that command built it."""
+    from .external import external_mesh, external_object
+
+    src = meta["source"]
+    mesh_path = mesh_path or src["mesh"]
+    if not Path(mesh_path).exists():
+        raise SystemExit(f"{store}: its mesh {mesh_path!r} is not there (run from where evaluate-grasps ran, "
+                         "or give --mesh)")
+    if store_digest(mesh_path) != meta["inputs"]["mesh"]:
+        log.warning("audit: mesh (%s) changed since the evaluation; the label may not reproduce", mesh_path)
+    repaired, hulls = external_mesh(mesh_path, src["scale"], src["repair"], src["decompose"], meta["seed"])
+    return external_object(repaired, hulls, meta["params"])
+
+
 def audit(eval_path: str, grasp: int, gripper_dir: str | None = None, out: str | None = None,
-          view: bool = False) -> bool:
-    """Re-simulate row ``grasp`` of an eval store; True when the label is reproduced."""
+          view: bool = False, mesh: str | None = None) -> bool:
+    """Re-simulate row ``grasp`` of an eval store; True when the label is reproduced.
+
+    The store is the workflow's (``results/grasps/<gripper>/<object>/eval.zarr``, whose object
+    stores lie beside it) or one written by ``evaluate-grasps`` (its object is rebuilt from the
+    mesh it names, or ``mesh``).
+    """
     store = Path(eval_path)
     meta = read_meta(store)
     if meta["status"] != "ok":
         raise SystemExit(f"{store}: object {meta['object_id']!r} was rejected by {meta['rejected_by']}: {meta['reason']}")
     params = meta["params"]
-    convex, mesh = sibling_inputs(store, meta["object_id"])
-    for name, path in (("convex", convex), ("mesh", mesh)):
-        if store_digest(path) != meta["inputs"][name]:
-            log.warning("audit: %s (%s) changed since the evaluation; the label may not reproduce", name, path)
     gripper = load_gripper(gripper_dir or REPO / "data" / "grippers" / meta["gripper"])
     a = read_arrays(store)
     if not 0 <= grasp < len(a["success"]):
         raise SystemExit(f"{store}: grasp {grasp} out of range (0..{len(a['success']) - 1})")
-    obj = object_model(str(convex), str(mesh), params)
+    if "source" in meta:
+        obj = _external_model(store, meta, mesh)
+    else:
+        convex, mesh_store = sibling_inputs(store, meta["object_id"])
+        for name, path in (("convex", convex), ("mesh", mesh_store)):
+            if store_digest(path) != meta["inputs"][name]:
+                log.warning("audit: %s (%s) changed since the evaluation; the label may not reproduce", name, path)
+        obj = object_model(str(convex), str(mesh_store), params)
     o = simulate(obj, gripper, a["object_from_gripper"][grasp], float(a["width"][grasp]), params,
                  protocol_for(params, gripper), keep_trajectory=True)
     stored = {"success": bool(a["success"][grasp]), "failure": FAILURES[int(a["failure"][grasp])]}

@@ -60,6 +60,23 @@ def read_grasp_file(path: str | Path, max_width: float) -> dict:
     return out
 
 
+def external_mesh(mesh_path: str | Path, scale: float, repair_params: dict, decompose_params: dict, seed: int):
+    """The object as ``evaluate-grasps`` simulates it: import, repair and decompose, seeded by the
+    mesh's name. Returns (repaired mesh, convex parts). ``audit`` rebuilds it with the same call."""
+    object_id = Path(mesh_path).stem
+    mesh, _ = load_mesh_file(mesh_path, scale, object_id)
+    repaired, _ = repair(mesh, repair_params, object_id, seeds.int_seed_for(seed, object_id, "repair"),
+                         seeds.rng_for(seed, object_id, "repair", "distance"))
+    hulls = decompose(repaired, decompose_params, seeds.int_seed_for(seed, object_id, "evaluate", "decompose"))
+    return repaired, hulls
+
+
+def external_object(repaired, hulls, params: dict) -> ObjectModel:
+    mass = params["mass"] if params["mass"] is not None else params["density"] * repaired.volume
+    return ObjectModel(hulls, float(mass), float(repaired.volume), np.asarray(repaired.center_mass),
+                       repaired.vertices, repaired.faces)
+
+
 def evaluate_external(args) -> dict:
     cfg = load_config(args.config) if args.config else load_config()
     gripper = load_gripper(args.gripper)
@@ -69,10 +86,7 @@ def evaluate_external(args) -> dict:
     else:
         scale = g.get("scale", 1.0)
     object_id = Path(args.mesh).stem
-    mesh, _ = load_mesh_file(args.mesh, scale, object_id)
-    repaired, _ = repair(mesh, cfg["repair"], object_id, seeds.int_seed_for(cfg["seed"], object_id, "repair"),
-                         seeds.rng_for(cfg["seed"], object_id, "repair", "distance"))
-    hulls = decompose(repaired, cfg["decompose"], seeds.int_seed_for(cfg["seed"], object_id, "evaluate", "decompose"))
+    repaired, hulls = external_mesh(args.mesh, scale, cfg["repair"], cfg["decompose"], cfg["seed"])
     params = dict(cfg["evaluate"])
     if args.friction is not None:
         params["friction"] = args.friction
@@ -83,9 +97,8 @@ def evaluate_external(args) -> dict:
         params["mass"] = args.mass
     elif density is not None:
         params["mass"], params["density"] = None, density
-    mass = params["mass"] if params["mass"] is not None else params["density"] * repaired.volume
-    obj = ObjectModel(hulls, float(mass), float(repaired.volume), np.asarray(repaired.center_mass),
-                      repaired.vertices, repaired.faces)
+    obj = external_object(repaired, hulls, params)
+    mass = obj.mass
     n = len(g["poses"]) if args.limit is None else min(args.limit, len(g["poses"]))
     outcomes = evaluate_grasps(obj, gripper, g["poses"][:n], g["widths"][:n], params, args.threads)
     arrays = outcome_arrays(outcomes, protocol_for(params, gripper))
@@ -106,5 +119,9 @@ def evaluate_external(args) -> dict:
     meta = provenance(stage="evaluate", object_id=object_id, params=params, gripper=gripper.name,
                       inputs={"grasps": store_digest(args.grasps), "mesh": store_digest(args.mesh),
                               "gripper": store_digest(gripper.path)}, record=summary, seed=cfg["seed"])
+    # what `audit` needs to rebuild the object (the poses and widths are in the store); the mesh
+    # path as given, so that the same inputs give the same bytes wherever the command runs
+    meta["source"] = {"mesh": str(args.mesh), "scale": float(scale), "repair": cfg["repair"],
+                      "decompose": cfg["decompose"]}
     write_store(args.out, arrays, meta)
     return summary
