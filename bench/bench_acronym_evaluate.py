@@ -14,6 +14,8 @@ Then, to explain the disagreements, per object (``breakdown``; ours and FleX's s
   frame at the grasp), binned by its centroid's distance from the pad's centre line (|y|) and from
   the fingertip;
 - by the lever arm of gravity about the closing axis (distance from the centre of mass to it);
+- how our successes sit in the hand (turn and slide), for contacts at the pad's centre against
+  contacts at the finger's edge or tip;
 - what a criterion on turning in the hand (our success and ``slip_rotation`` under a threshold)
   would score, for a few thresholds. This is a diagnosis, not a setting: the evaluator has no such
   criterion, and choosing its threshold from these labels would be fitting to them.
@@ -22,9 +24,9 @@ Then, to explain the disagreements, per object (``breakdown``; ours and FleX's s
                                            [--friction MU] [--name NAME] [--analyse-only RUN]
 
 ``--friction`` replaces the files' friction (a diagnosis too: the issue asks for the files' own
-settings). ``--analyse-only RUN`` reads the eval stores of the earlier run named RUN under bench/out/
-instead of simulating. Prints tables and writes bench/out/NAME.json (default acronym_evaluate; and the eval
-stores under bench/out/).
+settings). Prints tables and writes bench/out/NAME.json (default acronym_evaluate) and the eval
+stores bench/out/NAME_<object>_eval.zarr, which ``graspfactory audit`` re-simulates grasp by grasp.
+``--analyse-only RUN`` reads the stores of the earlier run named RUN instead of simulating.
 """
 
 from __future__ import annotations
@@ -193,7 +195,7 @@ def main():
     for h5 in sorted((ACRONYM / "grasps").glob("*.h5")):
         name = h5.stem.split("_")[0]
         run = args.analyse_only or args.name
-        store = OUT / (f"acronym_{name}_eval.zarr" if run == "acronym_evaluate" else f"{run}_{name}_eval.zarr")
+        store = OUT / f"{run}_{name}_eval.zarr"
         if args.analyse_only is None:
             with h5py.File(h5, "r") as f:
                 mesh = ACRONYM / f["object/file"][()].decode()
