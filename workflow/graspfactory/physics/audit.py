@@ -55,6 +55,9 @@ def audit(eval_path: str, grasp: int, gripper_dir: str | None = None, out: str |
         raise SystemExit(f"{store}: grasp {grasp} out of range (0..{len(a['success']) - 1})")
     if "source" in meta:
         obj = _external_model(store, meta, mesh)
+    elif "convex" not in meta["inputs"]:
+        raise SystemExit(f"{store}: written by an evaluate-grasps that did not yet record its mesh; "
+                         "evaluate the grasps again to audit them")
     else:
         convex, mesh_store = sibling_inputs(store, meta["object_id"])
         for name, path in (("convex", convex), ("mesh", mesh_store)):
