@@ -44,7 +44,7 @@ sys.path.insert(0, str(Path(__file__).resolve().parent))
 from _common import OUT, table, write_json  # noqa: E402
 
 from graspfactory.grippers import load_gripper  # noqa: E402
-from graspfactory.physics.external import evaluate_external  # noqa: E402
+from graspfactory.physics.external import against_reference, evaluate_external  # noqa: E402
 from graspfactory.store import read_arrays  # noqa: E402
 
 REPO = Path(__file__).resolve().parent.parent
@@ -63,13 +63,6 @@ EDGE_Y, EDGE_TIP = 0.008, 0.002  # m: a contact at the finger's edge or at the t
 def _rates(mask, ours, flex) -> dict:
     n = int(mask.sum())
     return {"n": n, "flex": float(flex[mask].mean()) if n else None, "ours": float(ours[mask].mean()) if n else None}
-
-
-def _scores(pred, ref) -> dict:
-    tp, tn = int((pred & ref).sum()), int((~pred & ~ref).sum())
-    fp, fn = int((pred & ~ref).sum()), int((~pred & ref).sum())
-    return {"agreement": float((pred == ref).mean()),
-            "balanced_accuracy": 0.5 * (tp / max(tp + fn, 1) + tn / max(tn + fp, 1))}
 
 
 def contact_on_pad(mesh: trimesh.Trimesh, poses: np.ndarray, gripper) -> tuple[np.ndarray, np.ndarray]:
@@ -143,7 +136,9 @@ def breakdown(h5: Path, store: Path, gripper) -> dict:
         out["held_by_contact"].append({"width_mm": [lo * 1e3, hi * 1e3], **held})
     rot = np.nan_to_num(a["slip_rotation"], nan=np.inf)
     for th in ROT_THRESHOLDS:
-        out["turn_criterion"].append({"max_turn_rad": th, **_scores(ours & (rot < th), flex)})
+        scores = against_reference(ours & (rot < th), flex)
+        out["turn_criterion"].append({"max_turn_rad": th, "agreement": scores["agreement"],
+                                      "balanced_accuracy": scores["balanced_accuracy"]})
     return out
 
 

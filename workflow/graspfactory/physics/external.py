@@ -77,6 +77,18 @@ def external_object(repaired, hulls, params: dict) -> ObjectModel:
                        repaired.vertices, repaired.faces)
 
 
+def against_reference(ours: np.ndarray, ref: np.ndarray) -> dict:
+    """Agreement, balanced accuracy (mean of the recall on the reference's successes and on its
+    failures) and the confusion matrix of our success labels against a reference's."""
+    ours, ref = np.asarray(ours, dtype=bool), np.asarray(ref, dtype=bool)
+    tp, tn = int((ours & ref).sum()), int((~ours & ~ref).sum())
+    fp, fn = int((ours & ~ref).sum()), int((~ours & ref).sum())
+    return {"agreement": float((ours == ref).mean()),
+            "balanced_accuracy": 0.5 * (tp / max(tp + fn, 1) + tn / max(tn + fp, 1)),
+            "confusion": {"both_success": tp, "both_failure": tn, "ours_success_ref_failure": fp,
+                          "ours_failure_ref_success": fn}}
+
+
 def evaluate_external(args) -> dict:
     cfg = load_config(args.config) if args.config else load_config()
     gripper = load_gripper(args.gripper)
@@ -107,14 +119,8 @@ def evaluate_external(args) -> dict:
     summary = label_summary(outcomes)
     summary.update({"mass_kg": float(mass), "friction": params["friction"]})
     if "reference_success" in g:
-        ref, ours = g["reference_success"][:n], np.array([o.success for o in outcomes])
-        tp, tn = int((ours & ref).sum()), int((~ours & ~ref).sum())
-        fp, fn = int((ours & ~ref).sum()), int((~ours & ref).sum())
-        summary["against_reference"] = {
-            "agreement": float((ours == ref).mean()),
-            "balanced_accuracy": 0.5 * (tp / max(tp + fn, 1) + tn / max(tn + fp, 1)),
-            "confusion": {"both_success": tp, "both_failure": tn, "ours_success_ref_failure": fp,
-                          "ours_failure_ref_success": fn}}
+        ref = g["reference_success"][:n]
+        summary["against_reference"] = against_reference(np.array([o.success for o in outcomes]), ref)
         arrays["reference_success"] = Array(ref, ("grasp",))
     meta = provenance(stage="evaluate", object_id=object_id, params=params, gripper=gripper.name,
                       inputs={"grasps": store_digest(args.grasps), "mesh": store_digest(args.mesh),
