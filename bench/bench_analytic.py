@@ -57,8 +57,9 @@ from _common import table, write_json  # noqa: E402
 
 from graspfactory.config import load_config  # noqa: E402
 from graspfactory.grippers import load_gripper  # noqa: E402
-from graspfactory.physics.evaluate import ObjectModel, simulate  # noqa: E402
-from graspfactory.physics.scene import squeeze_force  # noqa: E402
+from graspfactory.physics.engines.sapien import simulate  # noqa: E402
+from graspfactory.physics.protocol import ObjectModel  # noqa: E402
+from graspfactory.physics.protocol import squeeze_force  # noqa: E402
 from graspfactory.physics.stages import protocol_for  # noqa: E402
 
 REPO = Path(__file__).resolve().parent.parent

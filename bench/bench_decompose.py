@@ -39,7 +39,7 @@ from graspfactory.grippers import load_gripper  # noqa: E402
 from graspfactory.objects import read_manifest  # noqa: E402
 from graspfactory.physics.decompose import decompose, surface_bound_m, union_distance  # noqa: E402
 from graspfactory.physics.external import external_object  # noqa: E402
-from graspfactory.physics.scene import per_gripper  # noqa: E402
+from graspfactory.physics.protocol import per_gripper  # noqa: E402
 from graspfactory.physics.stages import choose, evaluate_grasps  # noqa: E402
 from graspfactory.stage import read_mesh  # noqa: E402
 from graspfactory.store import read_arrays  # noqa: E402

@@ -4,8 +4,9 @@ import numpy as np
 import pytest
 import trimesh
 
-from graspfactory.physics.evaluate import ObjectModel, simulate
-from graspfactory.physics.scene import squeeze_force
+from graspfactory.physics.engines.sapien import simulate
+from graspfactory.physics.protocol import ObjectModel
+from graspfactory.physics.protocol import squeeze_force
 from graspfactory.physics.stages import evaluate_grasps, outcome_dict, protocol_for
 
 
@@ -154,8 +155,9 @@ def test_slip_is_measured_at_the_grasp_point():
     own origin moves; one that slides along the pads has."""
     from types import SimpleNamespace
 
-    from graspfactory.physics.evaluate import Outcome, _finish
-    from graspfactory.physics.scene import to_pose
+    from graspfactory.physics.engines.sapien import _finish
+    from graspfactory.physics.protocol import Outcome
+    from graspfactory.physics.engines.sapien import to_pose
 
     def link(T):
         return SimpleNamespace(entity=SimpleNamespace(pose=to_pose(T)))
@@ -182,7 +184,7 @@ def test_between_at_end_stops_once_the_object_cannot_come_back(robotiq, params, 
     """A 2F-85 grasp at very low friction drops the box. The run stops once the free box's path
     keeps it out of the hand's reach to the end; its label is the one running to the end gives, and
     it is dated from when both pads last touched, not from the end."""
-    import graspfactory.physics.evaluate as ev
+    import graspfactory.physics.engines.sapien as ev
 
     obj = box_model()
     p = dict(params, friction=0.005)  # 2 x 100 N x 0.005 = 1 N of friction for 2 N of weight
@@ -336,7 +338,7 @@ def test_audit_of_an_evaluate_grasps_store(tmp_path, panda):
 def test_depenetration_is_capped(params):
     """Two overlapping parts are pushed apart no faster than max_depenetration_velocity; with
     PhysX's own default (unbounded) a deep overlap is undone at once."""
-    from graspfactory.physics.scene import add_object, new_scene
+    from graspfactory.physics.engines.sapien import add_object, new_scene
 
     b = trimesh.creation.box((0.04, 0.04, 0.04))
     moved = {}
@@ -360,7 +362,7 @@ def test_contact_manifolds_per_gripper(params, panda, robotiq):
     stored before the setting existed, whose params lack it, are reproduced with PCM on."""
     import sapien.physx as px
 
-    from graspfactory.physics.scene import configure, pcm_for
+    from graspfactory.physics.engines.sapien import configure, pcm_for
 
     assert pcm_for(params, panda.name) is False and pcm_for(params, robotiq.name) is True
     assert pcm_for(dict(params, pcm={}), panda.name) is params["default_pcm"]

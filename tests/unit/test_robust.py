@@ -43,7 +43,7 @@ def test_trials_are_the_nominal_one_then_seeded_draws_per_grasp(params):
 def test_a_trial_turns_the_hand_about_the_tcp_and_scales_the_physical_settings(grip, params, request):
     from scipy.spatial.transform import Rotation
 
-    from graspfactory.physics.scene import driver_torque_limit
+    from graspfactory.physics.protocol import driver_torque_limit
 
     g = request.getfixturevalue(grip)
     t = Trial(friction_scale=0.8, mass_scale=1.2, force_scale=0.9, translation=(0.001, -0.002, 0.003),

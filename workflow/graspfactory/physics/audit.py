@@ -7,7 +7,8 @@ from pathlib import Path
 
 from ..grippers import load_gripper
 from ..store import read_arrays, read_meta, store_digest
-from .evaluate import FAILURES, simulate
+from .engines.sapien import simulate
+from .labels import FAILURES
 from .record import Recorder
 from .robust import NOMINAL, Trial, apply
 from .stages import TRIAL_FIGURES, object_model, protocol_for

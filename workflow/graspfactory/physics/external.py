@@ -21,7 +21,7 @@ from ..mesh.repair import repair
 from ..objects import SELF_DESCRIBING, load_mesh_file, metres_per_unit
 from ..store import Array, provenance, store_digest, write_store
 from .decompose import decompose
-from .evaluate import ObjectModel, object_mass
+from .protocol import ObjectModel, object_mass
 from .robust import trials_for
 from .stages import evaluate_robust, protocol_for, robust_arrays, robust_summary
 

@@ -15,9 +15,10 @@ from ..grippers import Gripper, load_gripper
 from ..stage import read_mesh, run_stage
 from ..store import Array, partial_path, read_arrays, read_meta
 from .decompose import decompose, hull_arrays, read_hulls
-from .evaluate import FAILURES, ObjectModel, Outcome, object_mass, phase_names, simulate
+from .engines.sapien import simulate
+from .labels import FAILURES
+from .protocol import ObjectModel, Outcome, object_mass, per_gripper, phase_names
 from .robust import NOMINAL, RobustLabel, apply, settings, trials_for
-from .scene import per_gripper
 
 LABEL_FIELDS = ("failure_phase", "failure_time", "closed_width", "slip_translation", "slip_rotation",
                 "motion_closing_linear", "motion_closing_angular", "motion_perturb_linear",

@@ -1,0 +1,564 @@
+"""The SAPIEN 3 engine (PhysX 5 on the CPU), one grasp per scene: the solver settings, the object
+(convex parts), the hand (an articulation), and the protocol's stepping loop (``simulate``; the
+protocol itself is ``physics/protocol.py``).
+
+Every scene is built fresh for one grasp at a fixed origin, with every process-wide setting
+(scene, body and shape configs) set explicitly first: SAPIEN keeps them per process, and a fresh
+scene with the same inputs is bit-identical, a reused one is not.
+
+The hand is a fixed-base articulation: virtual joints (prismatic x, y, z, then revolute yaw, roll,
+pitch about the world axes through the start TCP) carry the palm, so the protocol moves the hand by
+drive targets. Gravity is off for every hand link (the drives need not hold it up).
+
+- Prismatic hand (Panda): one prismatic joint per finger, along the closing axis, position drives
+  with their target past the closed limit and their force limit at the grip force; a fixed tendon
+  keeps the two openings equal.
+- Four-bar hand (2F-85): per side a revolute driver at the knuckle (the centre of the pad's arc) and
+  a revolute pad joint at the bar's end; a fixed tendon holds pad angle = -driver angle, so the pad
+  stays parallel while it moves on the arc and rises as it closes. Another tendon couples the two
+  drivers. The driver's torque limit is the grip force times the bar's lever at the opening the
+  hand starts at (:func:`driver_torque_limit`; :func:`squeeze_force` gives what the pads then press with).
+  Left out: the underactuated adaptive wrap (the proximal phalanx touching first and the fingertip
+  curling in); only the parallel pinch is modelled, and the drive bars carry no collision shapes.
+"""
+
+from __future__ import annotations
+
+import functools
+import math
+from dataclasses import dataclass
+
+import numpy as np
+import sapien
+import sapien.physx as px
+from scipy.spatial.transform import Rotation
+
+from ...grippers import Gripper
+from ..protocol import (AXES, FREE_MARGIN, VIRTUAL, ObjectModel, Outcome, between_pads, closed_target,
+                        driver_torque_limit, finger_boxes, free_flight_clear, hand_schedule, open_width,
+                        per_gripper, slip_of, world_from_gripper_start)
+
+def to_pose(T: np.ndarray) -> sapien.Pose:
+    """A (4, 4) transform as a sapien.Pose (quaternion wxyz)."""
+    q_xyzw = Rotation.from_matrix(np.asarray(T)[:3, :3]).as_quat()
+    return sapien.Pose(np.asarray(T)[:3, 3], [q_xyzw[3], q_xyzw[0], q_xyzw[1], q_xyzw[2]])
+
+
+def to_matrix(p: sapien.Pose) -> np.ndarray:
+    return np.asarray(p.to_transformation_matrix(), dtype=np.float64)
+
+
+def axis_frame(axis) -> sapien.Pose:
+    """A joint frame whose x axis (SAPIEN's joint axis) is ``axis``."""
+    p, q = _axis_frame(tuple(float(x) for x in axis))
+    return sapien.Pose(p, q)
+
+
+@functools.lru_cache(maxsize=64)
+def _axis_frame(axis: tuple) -> tuple[np.ndarray, np.ndarray]:
+    a = np.asarray(axis, dtype=np.float64)
+    a = a / np.linalg.norm(a)
+    x = np.array([1.0, 0.0, 0.0])
+    v = np.cross(x, a)
+    s, c = np.linalg.norm(v), float(np.dot(x, a))
+    rot = np.eye(3) if s < 1e-12 and c > 0 else (
+        Rotation.from_euler("z", np.pi).as_matrix() if s < 1e-12 else Rotation.from_rotvec(v / s * np.arctan2(s, c)).as_matrix())
+    T = np.eye(4)
+    T[:3, :3] = rot
+    pose = to_pose(T)
+    return pose.p, pose.q
+
+
+def pcm_for(params: dict, gripper_name: str) -> bool:
+    """Whether PhysX's persistent contact manifolds are on for this gripper (labels stored before
+    the setting existed used them)."""
+    if "pcm" not in params:
+        return True
+    return bool(per_gripper(params, "pcm", gripper_name))
+
+
+def configure(params: dict, pcm: bool = True) -> None:
+    """Set SAPIEN's process-wide scene, body and shape configs from the evaluate params."""
+    sc = px.PhysxSceneConfig()
+    sc.gravity = np.array([0.0, 0.0, -float(params["gravity"])], dtype=np.float32)
+    sc.enable_tgs = params["solver"] == "TGS"
+    sc.enable_pcm = bool(pcm)
+    sc.enable_ccd = False
+    sc.enable_enhanced_determinism = True
+    sc.enable_friction_every_iteration = True
+    sc.bounce_threshold = 2.0
+    px.set_scene_config(sc)
+    bc = px.PhysxBodyConfig()
+    bc.solver_position_iterations = int(params["position_iterations"])
+    bc.solver_velocity_iterations = int(params["velocity_iterations"])
+    bc.sleep_threshold = 0.0
+    px.set_body_config(bc)
+    shc = px.PhysxShapeConfig()
+    shc.contact_offset = float(params["contact_offset"])
+    shc.rest_offset = 0.0
+    px.set_shape_config(shc)
+
+
+def new_scene(params: dict, pcm: bool = True) -> sapien.Scene:
+    configure(params, pcm)
+    scene = sapien.Scene([px.PhysxCpuSystem()])
+    scene.set_timestep(float(params["dt"]))
+    return scene
+
+
+def _torsional_patch(shape, params: dict) -> None:
+    """PhysX's torsional friction patch on a pad or part shape (``patch_radius``,
+    ``min_patch_radius``); left at PhysX's default (none) when both are 0, as labels stored before
+    the settings existed were made."""
+    r, r_min = float(params.get("patch_radius", 0.0)), float(params.get("min_patch_radius", 0.0))
+    if r or r_min:
+        shape.set_patch_radius(r)
+        shape.set_min_patch_radius(r_min)
+
+
+def add_object(scene: sapien.Scene, hulls: list[np.ndarray], world_from_object: np.ndarray,
+               mass: float, volume: float, params: dict) -> px.PhysxRigidDynamicComponent:
+    """The object: one dynamic body of convex parts, uniform density = mass / volume."""
+    mat = px.PhysxMaterial(params["friction"], params["friction"], 0.0)
+    body = px.PhysxRigidDynamicComponent()
+    density = mass / volume
+    for verts in hulls:
+        shape = px.PhysxCollisionShapeConvexMesh(np.ascontiguousarray(verts, dtype=np.float32),
+                                                 np.ones(3, dtype=np.float32), mat)
+        shape.set_density(density)
+        _torsional_patch(shape, params)
+        body.attach(shape)
+    body.set_disable_gravity(True)
+    body.set_max_depenetration_velocity(float(params["max_depenetration_velocity"]))
+    body.set_solver_position_iterations(int(params["position_iterations"]))
+    body.set_solver_velocity_iterations(int(params["velocity_iterations"]))
+    ent = sapien.Entity()
+    ent.name = "object"
+    ent.add_component(body)
+    ent.set_pose(to_pose(world_from_object))
+    scene.add_entity(ent)
+    return body
+
+
+
+@dataclass
+class Hand:
+    articulation: px.PhysxArticulation
+    virtual: dict  # name -> joint
+    fingers: list  # joints driven to close
+    pads: list  # link components that touch the object (left, right)
+    links: dict  # name -> link component (for recording)
+    kind: str
+    reach: float = float("inf")  # m: no hand point is ever farther from the pivot (virtual x, y, z)
+
+
+def _link(builder, parent, name, joint_type, axis_pose_parent, axis_pose_child, limits, mass=0.01):
+    lb = builder.create_link_builder(parent)
+    lb.set_name(name)
+    lb.set_joint_name(name)
+    if joint_type != "root":
+        lb.set_joint_properties(joint_type, limits, axis_pose_parent, axis_pose_child)
+    lb.set_mass_and_inertia(mass, sapien.Pose(), np.full(3, 1e-5))
+    return lb
+
+
+def build_hand(scene: sapien.Scene, gripper: Gripper, world_from_gripper: np.ndarray, width: float,
+               params: dict) -> Hand:
+    """The hand at its start pose, fingers open to ``width``."""
+    mat = px.PhysxMaterial(params["friction"], params["friction"], 0.0)
+    builder = scene.create_articulation_builder()
+    root = _link(builder, None, "root", "root", None, None, None)
+    parent, virtual_links = root, []
+    big = 10.0
+    for name in VIRTUAL:
+        ap = axis_frame(AXES[name])
+        jt = "prismatic" if name in ("x", "y", "z") else "revolute"
+        parent = _link(builder, parent, f"v_{name}", jt, ap, ap, [[-big, big]])
+        virtual_links.append(parent)
+    # The palm: fixed to the last virtual link at the start pose of the gripper base.
+    palm = _link(builder, parent, "palm", "fixed", to_pose(world_from_gripper), sapien.Pose(), None,
+                 mass=float(gripper.spec["mass"]))
+    for b in gripper.spec["palm"]:
+        palm.add_box_collision(sapien.Pose(b["center"]), np.asarray(b["size"]) / 2, material=mat)
+    pad, fin = gripper.spec["pad"], gripper.spec["finger"]
+    kin = gripper.spec["kinematics"]
+    finger_links, pad_names = [], []
+    half = 0.5 * width
+    for side, sign in (("left", -1.0), ("right", 1.0)):
+        if kin["type"] == "prismatic":
+            zc = kin["tcp_z"]
+            # joint frame at the gripper centre line, axis pointing outward along the closing axis
+            ap = sapien.Pose([0, 0, zc]) * axis_frame((sign, 0, 0))
+            f = _link(builder, palm, f"{side}_finger", "prismatic", ap, axis_frame((sign, 0, 0)),
+                      [[0.0, 0.5 * gripper.max_width]], mass=0.015)
+            # in the finger link frame (= gripper axes, origin on the pad's inner face centre)
+            _finger_boxes(f, sign, pad, fin, zc, mat)
+            finger_links.append(f)
+            pad_names.append(f"{side}_finger")
+        else:
+            r = 0.5 * np.hypot(kin["gap_cos"], kin["gap_sin"])
+            phi = np.arctan2(kin["gap_sin"], kin["gap_cos"])
+            xc = 0.5 * kin["gap_offset"]
+            zc = kin["tcp_z_open"] - 0.5 * kin["gap_sin"]
+            # driver: revolute about -y (right) / +y (left) so that q > 0 closes, at the arc centre
+            axis = (0, -sign, 0)
+            ap = sapien.Pose([sign * xc, 0, zc]) * axis_frame(axis)
+            d = _link(builder, palm, f"{side}_driver", "revolute", ap, axis_frame(axis),
+                      [[0.0, kin["q_max"]]], mass=0.02)
+            # pad link origin at the bar's end; at q = 0 the end is at angle phi from the x axis
+            end = np.array([sign * r * np.cos(phi), 0.0, r * np.sin(phi)])
+            p = _link(builder, d, f"{side}_pad", "revolute", sapien.Pose(end) * axis_frame(axis),
+                      axis_frame(axis), [[-kin["q_max"], 0.0]], mass=0.03)
+            _finger_boxes(p, sign, pad, fin, kin["tcp_z_open"], mat)
+            finger_links.append(d)
+            finger_links.append(p)
+            pad_names.append(f"{side}_pad")
+    art_entities = builder.build_entities(fix_root_link=True)
+    for e in art_entities:
+        scene.add_entity(e)
+    art = art_entities[0].components[0].articulation
+    art.set_solver_position_iterations(int(params["position_iterations"]))
+    art.set_solver_velocity_iterations(int(params["velocity_iterations"]))
+    links = {lk.name: lk for lk in art.links}
+    for lk in art.links:
+        lk.set_disable_gravity(True)
+        lk.set_max_depenetration_velocity(float(params["max_depenetration_velocity"]))
+        if lk.name.startswith(("left", "right")):  # the fingers (pads and finger boxes)
+            for shape in lk.get_collision_shapes():
+                _torsional_patch(shape, params)
+    joints = {j.name: j for j in art.joints}
+    virtual = {n: joints[f"v_{n}"] for n in VIRTUAL}
+    for j in virtual.values():
+        j.set_drive_properties(params["hand_stiffness"], params["hand_damping"], 1e6, "force")
+        j.set_drive_target(0.0)
+    force = float(gripper.spec["closing_force"])
+    if kin["type"] == "prismatic":
+        lf, rf = joints["left_finger"], joints["right_finger"]
+        for j in (lf, rf):
+            j.set_drive_properties(params["finger_stiffness"], params["finger_damping"], force, "force")
+            j.set_armature(np.array([params["finger_armature"]], dtype=np.float32))
+        art.create_fixed_tendon([links["palm"], links["left_finger"], links["right_finger"]], [0, -1, 1], [0, -1, 1],
+                                rest_length=0.0, stiffness=1e5, damping=10.0)
+        q = np.zeros(art.dof)
+        names = [j.name for j in art.active_joints]
+        q[names.index("left_finger")] = q[names.index("right_finger")] = half
+        fingers = [lf, rf]
+    else:
+        qd = float(gripper.driver_angle(width))
+        torque = driver_torque_limit(gripper, width)
+        for side in ("left", "right"):
+            joints[f"{side}_driver"].set_drive_properties(params["finger_stiffness"] * r * r, params["finger_damping"] * r * r,
+                                                          torque, "force")
+            for part in ("driver", "pad"):
+                joints[f"{side}_{part}"].set_armature(np.array([params["finger_armature"] * r * r], dtype=np.float32))
+            art.create_fixed_tendon([links["palm"], links[f"{side}_driver"], links[f"{side}_pad"]], [0, 1, 1],
+                                    [0, 1, 1], rest_length=0.0, stiffness=1e5, damping=10.0)
+        art.create_fixed_tendon([links["palm"], links["left_driver"], links["right_driver"]], [0, -1, 1], [0, -1, 1],
+                                rest_length=0.0, stiffness=1e5, damping=10.0)
+        q = np.zeros(art.dof)
+        names = [j.name for j in art.active_joints]
+        for side in ("left", "right"):
+            q[names.index(f"{side}_driver")] = qd
+            q[names.index(f"{side}_pad")] = -qd
+        fingers = [joints["left_driver"], joints["right_driver"]]
+    art.set_qpos(q)
+    for j in fingers:
+        j.set_drive_target(float(q[names.index(j.name)]))
+    # The hand is rigid about its pivot but for the fingers, whose points move by at most their
+    # travel: a prismatic finger within its stroke, half the maximum width; a 2F-85 pad translates
+    # (it keeps its orientation) along an arc of radius r, so by at most its chord, 2 r.
+    travel = 0.5 * gripper.max_width if kin["type"] == "prismatic" else 2.0 * r
+    reach = 0.0
+    for name, lk in links.items():
+        for sh in lk.get_collision_shapes():
+            T = to_matrix(lk.entity_pose * sh.local_pose)
+            corners = np.array([[sx, sy, sz] for sx in (-1, 1) for sy in (-1, 1) for sz in (-1, 1)]) * sh.half_size
+            d = np.linalg.norm(corners @ T[:3, :3].T + T[:3, 3], axis=1).max()
+            reach = max(reach, d + (0.0 if name == "palm" else travel))
+    return Hand(art, virtual, fingers, [links[n] for n in pad_names], links, kin["type"], float(reach))
+
+
+def _finger_boxes(link_builder, sign, pad, fin, tcp_z, mat):
+    """Pad and finger boxes (:func:`~..protocol.finger_boxes`) on a finger link."""
+    for centre, half in finger_boxes(sign, pad, fin, tcp_z):
+        link_builder.add_box_collision(sapien.Pose(centre), half, material=mat)
+
+
+def simulate(obj: ObjectModel, gripper: Gripper, object_from_gripper: np.ndarray, width: float,
+             params: dict, protocol: dict, keep_trajectory: bool = False) -> Outcome:
+    """Simulate one grasp with the protocol; returns its outcome (and, on request, its states)."""
+    dt = float(params["dt"])
+    opened = open_width(gripper, width, params)
+    W_g = world_from_gripper_start(gripper, width)
+    W_o = W_g @ np.linalg.inv(object_from_gripper)
+    scene = new_scene(params, pcm_for(params, gripper.name))
+    body = add_object(scene, obj.hulls, W_o, obj.mass, obj.volume, params)
+    moves, move_phase = hand_schedule(protocol["phases"], dt)
+    hand = build_hand(scene, gripper, W_g, opened, params)
+    finger_of = _finger_index(hand)
+    closed = closed_target(gripper)
+    start_targets = [float(j.get_drive_target()[0]) for j in hand.fingers]
+    n_ramp = max(1, int(round(params["close_time"] / dt)))
+    n_settle = max(1, int(round(params["settle_time"] / dt)))
+    # closing ends early once the grip is set (see the module docstring, point 3); without the
+    # setting (labels stored before it existed) the ramp always runs its full length
+    hold = params.get("grip_hold")
+    grip = _GripTest(hand, start_targets, closed) if hold is not None else None
+    set_since = None  # first check of the current run with the grip set
+    n_close = n_ramp  # the number of closing steps, final once closing has ended
+    closing = True
+    every = max(1, int(params["check_every"]))
+    criterion = protocol["success"]
+    traj = {"object": [], "links": [], "phase": [], "time": [], "force": []} if keep_trajectory else {}
+    shown = [n for n in hand.links if n == "palm" or n.startswith(("left", "right"))]
+    if keep_trajectory:
+        traj["link_names"] = shown
+        traj["link_boxes"] = [[(np.asarray(sh.half_size), np.concatenate([sh.local_pose.p, sh.local_pose.q]))
+                               for sh in hand.links[n].get_collision_shapes()] for n in shown]
+    out = Outcome(success=False, failure="none")
+    in_contact_since = None
+    forces = []
+    palm = hand.links["palm"]
+    palm_from_object_closed = grasp_point = None
+    apart_since = None  # first check of the current run without contact on both fingers
+    # while closing: whether both fingers touched at some check, and the first check of the gap since
+    ever_both, closing_gap = False, None
+    grace = float(params["contact_grace"])
+
+    def phase_at(step):
+        if step < n_close:
+            return 0
+        if step < n_close + n_settle:
+            return 1
+        return int(move_phase[step - n_close - n_settle])
+
+    def fail(kind, phase, step):
+        out.failure, out.failure_phase, out.failure_time = kind, int(phase), step * dt
+        return out
+
+    # between_at_end: the hand's pivot per step (virtual x, y, z targets), to see when a free object
+    # can no longer come back (see the module docstring, point 6); set once closing has ended
+    if criterion == "between_at_end":
+        com_local = np.asarray(body.cmass_local_pose.p, dtype=np.float64)
+        obj_radius = max(float(np.linalg.norm(h - com_local, axis=1).max()) for h in obj.hulls)
+        reach = obj_radius + hand.reach + 2 * float(params["contact_offset"]) + FREE_MARGIN
+        g_z = -float(params["gravity"])
+    pivot = None
+
+    ent = body.entity
+    # per move step, only the virtual joints whose target changes are set (the others keep theirs)
+    moving = [(hand.virtual[name], k) for k, name in enumerate(VIRTUAL) if np.any(moves[:, k] != 0)]
+    n_total = n_close + n_settle + len(moves)  # final once closing has ended
+    step = -1
+    while step + 1 < n_total:
+        step += 1
+        if closing:
+            phase = 0
+            s = (step + 1) / n_ramp
+            for j, t0 in zip(hand.fingers, start_targets):
+                j.set_drive_target(t0 + (closed - t0) * s)
+        elif step < n_close + n_settle:
+            phase = 1
+            if step == n_close:
+                body.set_disable_gravity(False)
+        else:
+            i = step - n_close - n_settle
+            phase = int(move_phase[i])
+            for j, k in moving:
+                j.set_drive_target(float(moves[i, k]))
+        scene.step()
+        pose = ent.pose
+        p, q = pose.p.tolist(), pose.q.tolist()  # Python floats: cheaper than numpy scalars here
+        vx, vy, vz = body.linear_velocity.tolist()
+        wx, wy, wz = body.angular_velocity.tolist()
+        speed = math.sqrt(vx * vx + vy * vy + vz * vz)
+        spin = math.sqrt(wx * wx + wy * wy + wz * wz)
+        if keep_trajectory:
+            traj["object"].append(np.array(p + q, dtype=np.float64))
+            traj["links"].append(np.stack([np.concatenate([hand.links[n].entity.pose.p, hand.links[n].entity.pose.q])
+                                           for n in shown]).astype(np.float64))
+            traj["phase"].append(phase)
+            traj["time"].append((step + 1) * dt)
+        if step == 0:
+            # a start inside the part is a collision, whatever its depth and whatever the first
+            # step made of it (a deep overlap is pushed apart fast, or read as deep penetration):
+            # it is looked at before the instability bounds, which are for runs that blow up
+            first = _contacts(scene, body, finger_of, dt)
+            if first[2] < -params["penetration_tolerance"]:
+                return _finish(fail("initial_collision", phase, step), traj, keep_trajectory)
+        # a non-finite position, orientation or velocity makes the sum non-finite
+        if not math.isfinite(sum(p) + sum(q) + speed + spin) or speed > params["max_speed"]:
+            return _finish(fail("unstable", phase, step), traj, keep_trajectory)
+        if phase == 0:
+            out.motion_closing_linear += speed * dt
+            out.motion_closing_angular += spin * dt
+        elif phase >= 2:
+            out.motion_perturb_linear += speed * dt
+            out.motion_perturb_angular += spin * dt
+        if step % every and step not in (0, n_total - 1) and not (closing and step == n_ramp - 1):
+            continue
+        touching, force, deepest, any_contact = first if step == 0 else _contacts(scene, body, finger_of, dt)
+        if keep_trajectory:
+            traj["force"].append((step * dt, force))
+        if deepest < -params["max_penetration"]:
+            return _finish(fail("unstable", phase, step), traj, keep_trajectory)
+        both = all(touching)
+        if closing:
+            if both:
+                ever_both, closing_gap = True, None
+            elif closing_gap is None:
+                closing_gap = step
+            if grip is not None:
+                if both and grip.set():
+                    set_since = step if set_since is None else set_since
+                else:
+                    set_since = None
+            if step == n_ramp - 1 or (set_since is not None and (step - set_since) * dt >= hold):
+                # the grip is set (or the ramp is over): closing ends with this step; the drives
+                # stay at their force limit with the target at its end
+                closing = False
+                n_close = step + 1
+                n_total = n_close + n_settle + len(moves)
+                for j in hand.fingers:
+                    j.set_drive_target(closed)
+                if criterion == "between_at_end":
+                    pivot = np.concatenate([np.zeros((n_close + n_settle, 3)), moves[:, :3]])
+                out.closed_width = _opening(hand, gripper)
+                # as later on, a gap in contact shorter than the grace time is solver flicker
+                if not ever_both or (not both and (step - closing_gap) * dt >= grace):
+                    return _finish(fail("no_contact", phase, step), traj, keep_trajectory)
+                in_contact_since = step
+                apart_since = closing_gap
+                palm_from_object_closed = np.linalg.inv(to_matrix(palm.entity.pose)) @ to_matrix(body.entity.pose)
+                # the grasp point: the TCP (pad centre between the fingers, palm frame) at closing
+                grasp_point = np.array([0.0, 0.0, float(gripper.tcp_z(out.closed_width)), 1.0])
+        else:
+            if both:
+                forces.append(force)
+                apart_since = None
+                out.contact_duration = (step - in_contact_since + 1) * dt  # until the last contact
+            else:
+                apart_since = step if apart_since is None else apart_since
+                # a contact gap shorter than the grace time is solver flicker, not a lost grasp
+                if criterion == "contact_throughout" and (step - apart_since) * dt >= grace:
+                    return _finish(fail("lost", phase_at(apart_since), apart_since), traj, keep_trajectory, palm,
+                                   body, (palm_from_object_closed, grasp_point), forces)
+                if criterion == "between_at_end" and not any_contact and step < n_total - 1 and \
+                        _gone(body, pivot[step + 1:], dt, g_z, reach):
+                    return _finish(fail("lost", phase_at(apart_since), apart_since), traj, keep_trajectory, palm,
+                                   body, (palm_from_object_closed, grasp_point), forces)
+    if criterion == "between_at_end" and apart_since is not None and not _between(hand, body, gripper):
+        # the last check (at the last step) found no contact on both fingers, and the centre of mass
+        # is not between the pads either
+        return _finish(fail("lost", phase_at(apart_since), apart_since), traj, keep_trajectory, palm, body,
+                       (palm_from_object_closed, grasp_point), forces)
+    out.success = True
+    out = _finish(out, traj, keep_trajectory, palm, body, (palm_from_object_closed, grasp_point), forces)
+    if out.slip_translation > params["max_slip"]:
+        out.success = False
+        out.failure, out.failure_phase, out.failure_time = "slipped", int(phase), n_total * dt
+    return out
+
+
+def _finish(out, traj, keep, palm=None, body=None, closed=None, forces=None):
+    """``closed``: (palm_from_object at closing, grasp point in the palm frame, homogeneous)."""
+    if palm is not None and closed is not None and closed[0] is not None:
+        palm_from_object_closed, grasp_point = closed
+        out.slip_translation, out.slip_rotation = slip_of(palm_from_object_closed, grasp_point, to_matrix(palm.entity.pose),
+                                                          to_matrix(body.entity.pose))
+    if forces:
+        out.mean_contact_force = float(np.mean(forces))
+    if keep:
+        out.trajectory = {k: (v if k in ("link_names", "link_boxes") else np.asarray(v)) for k, v in traj.items()}
+    return out
+
+
+def _gone(body, pivot_ahead: np.ndarray, dt: float, g_z: float, reach: float) -> bool:
+    """Whether a free object (no contact now) can no longer come back (PhysX integrates a free
+    body by semi-implicit Euler, as :func:`~..protocol.free_flight_clear` assumes)."""
+    return free_flight_clear(_com_world(body), np.asarray(body.linear_velocity, dtype=np.float64), pivot_ahead, dt,
+                             g_z, reach)
+
+
+class _GripTest:
+    """Whether the grip is set: every finger drive is at its force limit in the closing direction
+    (stiffness x (target - position) - damping x velocity beyond the limit), so moving the target
+    further along its ramp would not change the force the fingers apply."""
+
+    def __init__(self, hand, start_targets, closed):
+        names = [j.name for j in hand.articulation.active_joints]
+        self.art = hand.articulation
+        self.fingers = [(j, names.index(j.name), 1.0 if closed > t0 else -1.0, float(j.stiffness),
+                         float(j.damping), float(j.force_limit)) for j, t0 in zip(hand.fingers, start_targets)]
+
+    def set(self) -> bool:
+        q, qd = self.art.qpos.tolist(), self.art.qvel.tolist()
+        return all(sign * (k * (float(j.get_drive_target()[0]) - q[i]) - d * qd[i]) >= limit
+                   for j, i, sign, k, d, limit in self.fingers)
+
+
+def _com_world(body) -> np.ndarray:
+    """The object's centre of mass (as PhysX has it, from the convex parts) in the world frame."""
+    com = to_matrix(body.entity.pose) @ np.append(np.asarray(body.cmass_local_pose.p, dtype=np.float64), 1.0)
+    return com[:3]
+
+
+def _finger_index(hand) -> dict[int, int]:
+    """id of each link component that counts as a finger -> finger (0 left, 1 right). The ids are
+    those of the Python objects SAPIEN hands back for the components in contacts (the same
+    objects, as long as ``hand`` holds them)."""
+    return {id(hand.links[n]): k for k, side in enumerate(("left", "right")) for n in hand.links
+            if n.startswith(side) and not n.endswith("driver")}
+
+
+def _contacts(scene, body, finger_of: dict[int, int], dt) -> tuple[list[bool], float, float, bool]:
+    """Which fingers touch the object (a contact with impulse, or one within 0.1 mm), the total
+    normal force on the object from the fingers, the deepest separation (negative = penetration)
+    of any contact with the object, and whether the object has any contact point at all (with any
+    hand link, within the contact offsets). PhysX may report the same contacts in another order
+    from run to run, so the force is an exactly rounded sum (the same for any order)."""
+    touching = [False, False]
+    impulses, deepest, any_contact = [], math.inf, False
+    sqrt = math.sqrt
+    for c in scene.get_contacts():
+        b0, b1 = c.bodies
+        if b0 is body:
+            other = b1
+        elif b1 is body:
+            other = b0
+        else:
+            continue
+        pts = c.points
+        if not pts:
+            continue
+        any_contact = True
+        k = finger_of.get(id(other), -1)
+        if k < 0:
+            deepest = min(deepest, min(pt.separation for pt in pts))
+            continue
+        imp, sep = 0.0, math.inf
+        for pt in pts:
+            d = pt.separation
+            if d < sep:
+                sep = d
+            x, y, z = pt.impulse.tolist()  # Python floats: twice as fast as float() on each
+            m = sqrt(x * x + y * y + z * z)
+            impulses.append(m)
+            imp += m
+        deepest = min(deepest, sep)
+        if imp > 0 or sep <= 1e-4:
+            touching[k] = True
+    return touching, math.fsum(impulses) / dt, (deepest if math.isfinite(deepest) else 0.0), any_contact
+
+
+def _opening(hand, gripper) -> float:
+    """Distance between the pads' inner faces now (m)."""
+    q = {j.name: float(v) for j, v in zip(hand.articulation.active_joints, hand.articulation.qpos)}
+    if hand.kind == "prismatic":
+        return q["left_finger"] + q["right_finger"]
+    return float(gripper.width_at(0.5 * (q["left_driver"] + q["right_driver"])))
+
+
+def _between(hand, body, gripper) -> bool:
+    """The object's centre of mass lies in the box between the two pads."""
+    return between_pads(gripper, to_matrix(hand.links["palm"].entity.pose), _com_world(body), _opening(hand, gripper))
