@@ -1,0 +1,352 @@
+"""The MuJoCo engine (MuJoCo's C library on the CPU): one model per object and gripper, every trial
+of every grasp one world of one batch (``mujoco.batch.Batch``, stepped on threads in C; its results
+are bit-identical at any thread count and do not depend on the batch around a world).
+
+The model (:func:`model_xml`) is the hand and the object the SAPIEN engine builds, in MuJoCo's
+terms:
+
+- The hand: six virtual joints (slide x, y, z, then hinge yaw, roll, pitch about the world axes
+  through the start TCP, the world origin) carry the palm; each is driven by a position actuator
+  (``hand_stiffness``, ``hand_damping``). Prismatic fingers (Panda): a slide joint per finger,
+  position actuators with the grip force as their force range, coupled by a joint equality.
+  Four-bar fingers (2F-85): a driver hinge at the knuckle and a pad hinge at the bar's end per
+  side, joint equalities pad = -driver and left = right, the drivers' actuators limited to the
+  grip force times the bar's lever at the opening the hand starts at. Gravity is compensated on
+  every hand body (``gravcomp``), as SAPIEN disables it there.
+- The object: a free body of mesh geoms, one per convex part, at uniform density mass / volume;
+  its gravity is compensated while the hand closes and switched on when closing ends.
+- Per world (model fields expanded per simulation): the palm's offset (the TCP of the 2F-85
+  moves with the opening), the object's mass and inertia, every geom's friction and the finger
+  actuators' force range, from the trial; the object's start pose is the world's state.
+- Contacts: hand geoms collide with the object only (contype/conaffinity). Friction: the Coulomb
+  coefficient on both geoms (``evaluate.friction``); with a torsional patch of radius a
+  (``patch_radius``) the contacts get ``condim`` 4 and MuJoCo's torsional coefficient (2/3) mu a,
+  the torsional capacity of a uniformly pressed disc of radius a (Johnson, Contact Mechanics,
+  1985, sec. 7.3); with none, ``condim`` 3 and only the spread of the contact points resists
+  torque, as in PhysX. Rolling friction (condim 6) has no counterpart in the SAPIEN engine and is
+  left out. Multiple contacts per convex pair (``multiccd``, on by default in MuJoCo 4) give a
+  flat pad several points.
+
+Its numerical settings are ``evaluate.mujoco`` (time step, solver iterations, cone, impratio,
+check stride); what it reports at each check is MuJoCo's contact sensors' (:func:`model_xml`).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+from scipy.spatial.transform import Rotation
+
+from ...grippers import Gripper
+from ..protocol import (VIRTUAL, BatchRun, Check, ObjectModel, Outcome, bar_radius, finger_boxes, finger_force_limit,
+                        open_width, world_from_gripper_start)
+from ..robust import NOMINAL, apply
+
+#: evaluate.mujoco's settings where the config names none (sources in the config schema)
+DEFAULTS = {"dt": 1 / 240, "iterations": 50, "ls_iterations": 20, "cone": "elliptic", "impratio": 1.0,
+            "solver": "Newton", "check_every": 8, "solref_timeconst": 0.01, "hand_armature": 2.0}
+
+
+def settings(params: dict) -> dict:
+    return {**DEFAULTS, **(params.get("mujoco") or {})}
+
+
+def _f(v) -> str:
+    return " ".join(repr(float(x)) for x in np.ravel(v))
+
+
+def _quat(R: np.ndarray) -> np.ndarray:
+    x, y, z, w = Rotation.from_matrix(R).as_quat()
+    return np.array([w, x, y, z])
+
+
+def _contact_attrs(params: dict) -> str:
+    mu = float(params["friction"])
+    a = float(params.get("patch_radius", 0.0)) or float(params.get("min_patch_radius", 0.0))
+    if a > 0:
+        return f'condim="4" friction="{_f([mu, 2.0 / 3.0 * mu * a, 0.0])}"'
+    return f'condim="3" friction="{_f([mu, 0.0, 0.0])}"'
+
+
+def model_xml(obj: ObjectModel, gripper: Gripper, params: dict, sensors: bool = True) -> str:
+    """MJCF of the hand and the object (the object at the origin; each world sets its pose), with
+    the contact and frame sensors this engine reads (``sensors``; MJX reads its contacts itself)."""
+    mj = settings(params)
+    kin, pad, fin = gripper.spec["kinematics"], gripper.spec["pad"], gripper.spec["finger"]
+    hand_geom = f'contype="1" conaffinity="2" {_contact_attrs(params)}'
+    solref = f'solref="{_f([mj["solref_timeconst"], 1.0])}"'
+    light = 'mass="0.01" diaginertia="1e-5 1e-5 1e-5"'
+    axes = {"x": "1 0 0", "y": "0 1 0", "z": "0 0 1", "yaw": "0 0 1", "roll": "1 0 0", "pitch": "0 1 0"}
+    hand_arm = float(mj["hand_armature"])
+    body, close = [], []
+    for name in VIRTUAL:
+        jt = "slide" if name in ("x", "y", "z") else "hinge"
+        body.append(f'<body name="v_{name}" gravcomp="1"><inertial pos="0 0 0" {light}/>'
+                    f'<joint name="v_{name}" type="{jt}" axis="{axes[name]}" limited="false" armature="{hand_arm!r}"/>')
+        close.append("</body>")
+    W0 = world_from_gripper_start(gripper, gripper.max_width)
+    body.append(f'<body name="palm" pos="{_f(W0[:3, 3])}" quat="{_f(_quat(W0[:3, :3]))}" gravcomp="1">'
+                f'<inertial pos="0 0 0" mass="{float(gripper.spec["mass"])!r}" diaginertia="1e-5 1e-5 1e-5"/>')
+    for b in gripper.spec["palm"]:
+        body.append(f'<geom type="box" pos="{_f(b["center"])}" size="{_f(np.asarray(b["size"]) / 2)}" {hand_geom}/>')
+    arm = float(params["finger_armature"])
+    fingers = []
+    for side, sign in (("left", -1.0), ("right", 1.0)):
+        if kin["type"] == "prismatic":
+            boxes = finger_boxes(sign, pad, fin, kin["tcp_z"])
+            body.append(f'<body name="{side}_finger" pos="0 0 {kin["tcp_z"]!r}" gravcomp="1">'
+                        f'<inertial pos="0 0 0" mass="0.015" diaginertia="1e-5 1e-5 1e-5"/>'
+                        f'<joint name="{side}_finger" type="slide" axis="{_f([sign, 0, 0])}" '
+                        f'range="0 {0.5 * gripper.max_width!r}" armature="{arm!r}"/>')
+            body += [f'<geom type="box" pos="{_f(c)}" size="{_f(h)}" {hand_geom}/>' for c, h in boxes]
+            body.append("</body>")
+            fingers.append(f"{side}_finger")
+        else:
+            r = bar_radius(gripper)
+            phi = np.arctan2(kin["gap_sin"], kin["gap_cos"])
+            xc, zc = 0.5 * kin["gap_offset"], kin["tcp_z_open"] - 0.5 * kin["gap_sin"]
+            ax = _f([0, -sign, 0])
+            end = [sign * r * np.cos(phi), 0.0, r * np.sin(phi)]
+            body.append(f'<body name="{side}_driver" pos="{_f([sign * xc, 0, zc])}" gravcomp="1">'
+                        f'<inertial pos="0 0 0" mass="0.02" diaginertia="1e-5 1e-5 1e-5"/>'
+                        f'<joint name="{side}_driver" type="hinge" axis="{ax}" range="0 {kin["q_max"]!r}" '
+                        f'armature="{arm * r * r!r}"/>'
+                        f'<body name="{side}_pad" pos="{_f(end)}" gravcomp="1">'
+                        f'<inertial pos="0 0 0" mass="0.03" diaginertia="1e-5 1e-5 1e-5"/>'
+                        f'<joint name="{side}_pad" type="hinge" axis="{ax}" range="{-kin["q_max"]!r} 0" '
+                        f'armature="{arm * r * r!r}"/>')
+            body += [f'<geom type="box" pos="{_f(c)}" size="{_f(h)}" {hand_geom}/>'
+                     for c, h in finger_boxes(sign, pad, fin, kin["tcp_z_open"])]
+            body.append("</body></body>")
+            fingers.append(f"{side}_driver")
+    body.append("</body>")  # the palm
+    body += close
+    # the object, its convex parts at uniform density
+    density = float(obj.mass) / float(obj.volume)
+    assets = [f'<mesh name="part{i}" vertex="{_f(h)}"/>' for i, h in enumerate(obj.hulls)]
+    obj_geoms = [f'<geom type="mesh" mesh="part{i}" density="{density!r}" contype="2" conaffinity="1" '
+                 f'{_contact_attrs(params)}/>' for i in range(len(obj.hulls))]
+    pads = ("left_finger", "right_finger") if kin["type"] == "prismatic" else ("left_pad", "right_pad")
+    if kin["type"] == "prismatic":
+        eq = '<joint joint1="right_finger" joint2="left_finger" polycoef="0 1 0 0 0"/>'
+        k, c = float(params["finger_stiffness"]), float(params["finger_damping"])
+    else:
+        eq = ('<joint joint1="left_pad" joint2="left_driver" polycoef="0 -1 0 0 0"/>'
+              '<joint joint1="right_pad" joint2="right_driver" polycoef="0 -1 0 0 0"/>'
+              '<joint joint1="right_driver" joint2="left_driver" polycoef="0 1 0 0 0"/>')
+        r = bar_radius(gripper)
+        k, c = float(params["finger_stiffness"]) * r * r, float(params["finger_damping"]) * r * r
+    hk, hc = float(params["hand_stiffness"]), float(params["hand_damping"])
+    actuators = [f'<position joint="v_{n}" kp="{hk!r}" kv="{hc!r}"/>' for n in VIRTUAL]
+    actuators += [f'<position joint="{j}" kp="{k!r}" kv="{c!r}" forcelimited="true" forcerange="-1 1"/>' for j in fingers]
+    sensor = []
+    for side, p in zip(("left", "right"), pads):
+        sensor.append(f'<contact name="{side}" body1="{p}" body2="object" data="found force" reduce="netforce"/>')
+    sensor += ['<contact name="deepest" subtree1="palm" body2="object" data="found dist" reduce="mindist"/>',
+                '<framepos objtype="body" objname="palm"/>', '<framequat objtype="body" objname="palm"/>',
+                '<framepos objtype="body" objname="object"/>', '<framequat objtype="body" objname="object"/>',
+                '<subtreecom body="object"/>', '<subtreelinvel body="object"/>',
+                '<frameangvel objtype="body" objname="object"/>']
+    sensor += [f'<jointpos joint="{j}"/>' for j in fingers] + [f'<jointvel joint="{j}"/>' for j in fingers]
+    sensor = sensor if sensors else []
+    return f"""<mujoco model="graspfactory">
+  <compiler angle="radian" autolimits="true" inertiafromgeom="auto"/>
+  <option timestep="{float(mj['dt'])!r}" gravity="0 0 {-float(params['gravity'])!r}" integrator="implicitfast"
+          cone="{mj['cone']}" impratio="{float(mj['impratio'])!r}" solver="{mj['solver']}"
+          iterations="{int(mj['iterations'])}" ls_iterations="{int(mj['ls_iterations'])}"/>
+  <default><geom {solref}/><equality {solref}/></default>
+  <asset>{''.join(assets)}</asset>
+  <worldbody>
+    {''.join(body)}
+    <body name="object"><freejoint name="object"/>{''.join(obj_geoms)}</body>
+  </worldbody>
+  <equality>{eq}</equality>
+  <actuator>{''.join(actuators)}</actuator>
+  <sensor>{''.join(sensor)}</sensor>
+</mujoco>"""
+
+
+class Layout:
+    """Indices into the model's qpos, bodies, geoms, actuators and sensordata."""
+
+    def __init__(self, m, gripper: Gripper):
+        import mujoco
+
+        self.four_bar = gripper.spec["kinematics"]["type"] != "prismatic"
+        self.fingers = ["left_driver", "right_driver"] if self.four_bar else ["left_finger", "right_finger"]
+        jid = lambda n: mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_JOINT, n)  # noqa: E731
+        self.qadr = {n: int(m.jnt_qposadr[jid(n)]) for n in
+                     [f"v_{v}" for v in VIRTUAL] + self.fingers + (["left_pad", "right_pad"] if self.four_bar else [])}
+        self.obj_qadr = int(m.jnt_qposadr[jid("object")])
+        self.obj_body = mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_BODY, "object")
+        self.palm_body = mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_BODY, "palm")
+        self.finger_act = [m.nu - 2, m.nu - 1]
+        s = 0
+        self.sensor = {}
+        for i in range(m.nsensor):
+            self.sensor[i] = slice(s, s + int(m.sensor_dim[i]))
+            s += int(m.sensor_dim[i])
+        order = ["left", "right", "deepest", "palm_pos", "palm_quat", "obj_pos", "obj_quat", "com", "com_vel",
+                 "obj_angvel", "q0", "q1", "qd0", "qd1"]
+        self.sens = {k: self.sensor[i] for i, k in enumerate(order)}
+
+
+def _poses(pos: np.ndarray, quat_wxyz: np.ndarray) -> np.ndarray:
+    T = np.tile(np.eye(4), (len(pos), 1, 1))
+    T[:, :3, :3] = Rotation.from_quat(quat_wxyz[:, [1, 2, 3, 0]]).as_matrix()
+    T[:, :3, 3] = pos
+    return T
+
+
+class World:
+    """One world's start: the object's pose, the hand's opening and the trial's settings."""
+
+    def __init__(self, obj: ObjectModel, gripper: Gripper, pose: np.ndarray, width: float, params: dict, trial):
+        o, g, T, p = apply(trial, obj, gripper, pose, width, params)
+        self.opened = open_width(g, width, p)
+        self.W_g = world_from_gripper_start(g, width)
+        self.W_o = self.W_g @ np.linalg.inv(T)
+        self.mass_scale = o.mass / obj.mass
+        self.friction = float(p["friction"])
+        self.limit = finger_force_limit(g, self.opened)
+
+
+@dataclass
+class Setup:
+    """One batch's model and its worlds' starts, for any engine that steps MuJoCo's model: the
+    compiled model, its layout, and per world (n, ...) the palm's offset, the object's mass scale,
+    the friction coefficient, the finger drives' force limit, the drives' start targets and the
+    start qpos; the finger drives' gains and the object's radius about its centre of mass."""
+
+    model: object
+    layout: Layout
+    palm_pos: np.ndarray
+    mass_scale: np.ndarray
+    friction: np.ndarray
+    limit: np.ndarray
+    start_q: np.ndarray
+    qpos: np.ndarray
+    gains: tuple
+    obj_radius: float
+
+    @property
+    def n(self) -> int:
+        return len(self.qpos)
+
+    def geom_friction(self) -> np.ndarray:
+        """(n, ngeom, 3): every geom's friction per world (the trial scales the Coulomb
+        coefficient; the torsional one, (2/3) mu a, scales with it)."""
+        m = self.model
+        nominal = m.geom_friction[None].copy()
+        mu0 = nominal[..., 0].max()
+        if mu0 > 0:
+            return nominal * (self.friction / mu0)[:, None, None]
+        nominal = np.repeat(nominal, self.n, axis=0)
+        nominal[:, :, 0] = self.friction[:, None]
+        return nominal
+
+
+def setup(obj: ObjectModel, gripper: Gripper, poses: np.ndarray, widths: np.ndarray, params: dict,
+          trials: list | None = None, sensors: bool = True) -> Setup:
+    """Compile the model and lay out every world's start (grasp i in ``trials[i]``)."""
+    import mujoco
+
+    n = len(poses)
+    trials = trials if trials is not None else [NOMINAL] * n
+    m = mujoco.MjModel.from_xml_string(model_xml(obj, gripper, params, sensors))
+    lay = Layout(m, gripper)
+    worlds = [World(obj, gripper, poses[i], float(widths[i]), params, trials[i]) for i in range(n)]
+    qpos = np.tile(m.qpos0, (n, 1))
+    start_q = np.zeros((n, 2))
+    for i, w in enumerate(worlds):
+        if lay.four_bar:
+            qd = float(gripper.driver_angle(w.opened))
+            for side in ("left", "right"):
+                qpos[i, lay.qadr[f"{side}_driver"]] = qd
+                qpos[i, lay.qadr[f"{side}_pad"]] = -qd
+            start_q[i] = qd
+        else:
+            for f in lay.fingers:
+                qpos[i, lay.qadr[f]] = 0.5 * w.opened
+            start_q[i] = 0.5 * w.opened
+        qpos[i, lay.obj_qadr:lay.obj_qadr + 3] = w.W_o[:3, 3]
+        qpos[i, lay.obj_qadr + 3:lay.obj_qadr + 7] = _quat(w.W_o[:3, :3])
+    com_local = np.asarray(m.body_ipos[lay.obj_body], dtype=np.float64)
+    a = lay.finger_act[0]
+    return Setup(m, lay, np.array([w.W_g[:3, 3] for w in worlds]).reshape(n, 3),
+                 np.array([w.mass_scale for w in worlds]), np.array([w.friction for w in worlds]),
+                 np.array([w.limit for w in worlds]), start_q, qpos,
+                 (float(m.actuator_gainprm[a, 0]), float(-m.actuator_biasprm[a, 2])),
+                 max(float(np.linalg.norm(h - com_local, axis=1).max()) for h in obj.hulls))
+
+
+def simulate_batch(obj: ObjectModel, gripper: Gripper, poses: np.ndarray, widths: np.ndarray, params: dict,
+                   protocol: dict, trials: list | None = None, workers: int = 1) -> list[Outcome]:
+    """Every grasp (each in its trial, :class:`~..robust.Trial`; nominal without) as one world of
+    one batch; the outcomes do not depend on ``workers`` or on the batch."""
+    from mujoco.batch import Batch, SimulationError
+
+    n = len(poses)
+    if n == 0:
+        return []
+    mj = settings(params)
+    dt, every = float(mj["dt"]), int(mj["check_every"])
+    st = setup(obj, gripper, poses, widths, params, trials)
+    m, lay = st.model, st.layout
+    batch = Batch(m, n, nthread=max(1, int(workers)))
+    batch.expand("body_pos")[:, lay.palm_body] = st.palm_pos
+    mass, inertia = batch.expand("body_mass"), batch.expand("body_inertia")
+    mass[:, lay.obj_body] = m.body_mass[lay.obj_body] * st.mass_scale
+    inertia[:, lay.obj_body] = m.body_inertia[lay.obj_body] * st.mass_scale[:, None]
+    batch.expand("geom_friction")[:] = st.geom_friction()
+    forcerange = batch.expand("actuator_forcerange")
+    for a in lay.finger_act:
+        forcerange[:, a] = np.stack([-st.limit, st.limit], axis=1)
+    gravcomp = batch.expand("body_gravcomp")
+    gravcomp[:, lay.obj_body] = 1.0
+    batch.set_const()
+    batch.bind("qpos")[:] = st.qpos
+    batch.bind("qvel")[:] = 0.0
+    ctrl = batch.bind("ctrl")
+    ctrl[:] = 0.0
+    ctrl[:, lay.finger_act] = st.start_q
+    run = BatchRun(gripper, params, protocol, dt, every, st.start_q, st.gains, st.limit, st.obj_radius)
+    sens = lay.sens
+    sd = batch.bind("sensordata")  # bound before the call that fills it
+    batch.forward()
+    deep = sd[:, sens["deepest"]]
+    run.initial(np.arange(n), np.where(deep[:, 0] > 0, deep[:, 1], 0.0))
+    while run.running.any():
+        ids = np.flatnonzero(run.running)
+        fingers, hand, gravity = run.chunk(ids)
+        gravcomp[ids, lay.obj_body] = np.where(gravity, 0.0, 1.0)
+        control = np.zeros((len(ids), every, m.nu))
+        control[:, :, :6] = hand
+        control[:, :, lay.finger_act] = fingers
+        failed = np.zeros(len(ids), dtype=bool)
+        try:
+            rec = batch.rollout(every, control=control, record=("sensordata",), ids=ids)["sensordata"]
+        except SimulationError as e:  # MuJoCo raised in some worlds: unstable there
+            failed = np.isin(ids, e.ids)
+            rec = np.full((len(ids), every, m.nsensordata), np.nan)
+            ok = ids[~failed]
+            if len(ok):
+                rec[~failed] = batch.rollout(every, control=control[~failed], record=("sensordata",), ids=ok)["sensordata"]
+        speed = np.linalg.norm(rec[:, :, sens["com_vel"]], axis=2)
+        spin = np.linalg.norm(rec[:, :, sens["obj_angvel"]], axis=2)
+        finite = np.isfinite(rec).all(axis=2) & ~failed[:, None]
+        run.motion(ids, speed, spin, finite)
+        last = rec[:, -1]
+        left, right, deep = last[:, sens["left"]], last[:, sens["right"]], last[:, sens["deepest"]]
+        run.check(ids, Check(
+            touching=np.stack([left[:, 0] > 0, right[:, 0] > 0], axis=1),
+            force=np.linalg.norm(left[:, 1:4], axis=1) + np.linalg.norm(right[:, 1:4], axis=1),
+            deepest=np.where(deep[:, 0] > 0, np.minimum(deep[:, 1], 0.0), 0.0),
+            any_contact=deep[:, 0] > 0,
+            finger_q=np.concatenate([last[:, sens["q0"]], last[:, sens["q1"]]], axis=1),
+            finger_qd=np.concatenate([last[:, sens["qd0"]], last[:, sens["qd1"]]], axis=1),
+            world_from_palm=_poses(last[:, sens["palm_pos"]], last[:, sens["palm_quat"]]),
+            world_from_object=_poses(last[:, sens["obj_pos"]], last[:, sens["obj_quat"]]),
+            com=last[:, sens["com"]], com_velocity=last[:, sens["com_vel"]]))
+    return run.outcomes()
