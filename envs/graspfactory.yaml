@@ -25,6 +25,7 @@ dependencies:
       - pyyaml==6.0.4
       - jsonschema==4.26.0
       - sapien==3.0.3
+      - mujoco-core==4.1.0
       - coacd==1.0.14
       - rerun-sdk==0.41.0
       - h5py==3.16.0

@@ -436,10 +436,49 @@ properties:
     additionalProperties: false
     default: {}
     description: >
-      Physics evaluation in SAPIEN 3 (PhysX, CPU), one fresh scene per grasp (see
-      graspfactory.physics.evaluate for the protocol). The labels depend on every key here, and all
-      of them are stored with the labels.
+      Physics evaluation, by the protocol of graspfactory.physics.protocol, in the engine
+      ``engine`` names (graspfactory.physics.engines). The labels depend on every key here, and
+      all of them are stored with the labels.
     properties:
+      engine:
+        enum: [sapien, mujoco, mjx]
+        default: sapien
+        description: >
+          The physics engine. sapien: SAPIEN 3 (PhysX 5, CPU), one fresh scene per trial, trials
+          spread over processes (the labels' reference: every figure in the README before the
+          engines section is SAPIEN's). mujoco: MuJoCo's C engine on the CPU, one model per object
+          and gripper and every trial of every grasp one world of one batch, stepped on threads.
+          mjx: MuJoCo XLA on JAX, the same model and batch, on a GPU where JAX sees one (the
+          evaluate rule then asks for a GPU) and on JAX's CPU backend otherwise. The protocol,
+          the contact model's physical settings and the stores are the same for all three; the
+          engines' numerical settings are their own (SAPIEN's below, mujoco's and mjx's under
+          mujoco).
+      mujoco:
+        type: object
+        additionalProperties: false
+        default: {}
+        description: >
+          Numerical settings of the MuJoCo model (engines mujoco and mjx), held to a reference
+          at half the step and twice the iterations (README, Engines). The physical settings
+          (friction, mass, grip force, drive gains, protocol) are the ones above.
+        properties:
+          dt: {type: number, exclusiveMinimum: 0, default: 0.004166666666666667, description: "Numerical: s, the time step: 1/240, SAPIEN's step here, so that both engines' checks fall at the same times"}
+          check_every: {type: integer, minimum: 1, default: 8, description: "Numerical: steps per contact check (33 ms at 1/240 s, as SAPIEN's check_every). The batch runs in chunks of this many steps"}
+          solver: {enum: [Newton, CG], default: Newton, description: "Numerical: MuJoCo's constraint solver. Newton: MuJoCo's default, which its modelling guide calls 'the best choice for most models' and recommends against slip (with elliptic cones and a large impratio)"}
+          iterations: {type: integer, minimum: 1, default: 50, description: "Numerical: the solver's iterations at most (MuJoCo's default 100). Newton 'usually [converges in] around 5, and rarely more than 20' (MuJoCo modelling guide); measured against 100 in the reference"}
+          ls_iterations: {type: integer, minimum: 1, default: 20, description: "Numerical: line-search iterations at most per solver iteration (MuJoCo's default 50)"}
+          cone: {enum: [elliptic, pyramidal], default: elliptic, description: "Friction cone. Elliptic: isotropic Coulomb friction, as PhysX's; MuJoCo's modelling guide recommends it 'when grasp stability ... matters' (its default is pyramidal)"}
+          impratio: {type: number, exclusiveMinimum: 0, default: 10.0, description: "Ratio of frictional to normal constraint impedance: MuJoCo's modelling guide gives 10 for manipulation, to stiffen the tangential resistance (MuJoCo's soft friction lets a held part creep) without raising the friction coefficient. Between numerical and physical: it sets how fast a part that friction should hold still creeps"}
+          solref_timeconst: {type: number, exclusiveMinimum: 0, default: 0.01, description: "Numerical: s, the contacts' and equalities' constraint time constant (MuJoCo's default 0.02; its modelling guide gives 0.004-0.01 for crisper rigid contacts, and MuJoCo needs at least two time steps, 8.3 ms at 1/240 s). At 0.01 a 70 N pad sinks about 0.45 mm into a part"}
+          hand_armature: {type: number, minimum: 0, default: 2.0, description: "Numerical, stated reason: reflected inertia (kg; kg m^2 for the turns) on each virtual hand joint. MuJoCo integrates a position actuator's stiffness explicitly (implicitfast is implicit in velocity only), which is stable while hand_stiffness x dt^2 / inertia < 4: the palm's own 0.01 kg m^2 about the pivot gives about 170, and the hand shook its parts loose in every turn. At 2, 0.87: stable; the hand still trails its targets by hand_damping / hand_stiffness (20 ms), as in SAPIEN, whose drives are implicit"}
+      mjx:
+        type: object
+        additionalProperties: false
+        default: {}
+        description: "Engine mjx only (it uses the mujoco settings for the model)"
+        properties:
+          impl: {enum: [jax, warp], default: jax, description: "MJX's implementation: jax (XLA, any JAX backend) or warp (MuJoCo Warp, where warp-lang is installed; NVIDIA GPUs only)"}
+          device: {type: [string, "null"], default: null, description: "JAX device to run on (e.g. gpu, cpu); null: JAX's default (a GPU where there is one)"}
       max_grasps:
         type: object
         additionalProperties: {type: integer, minimum: 0}

@@ -5,13 +5,14 @@ from __future__ import annotations
 import logging
 from pathlib import Path
 
+import numpy as np
+
 from ..grippers import load_gripper
 from ..store import read_arrays, read_meta, store_digest
-from .engines.sapien import simulate
 from .labels import FAILURES
 from .record import Recorder
-from .robust import NOMINAL, Trial, apply
-from .stages import TRIAL_FIGURES, object_model, protocol_for
+from .robust import NOMINAL, Trial
+from .stages import TRIAL_FIGURES, evaluate_grasps, object_model
 
 log = logging.getLogger("graspfactory")
 REPO = Path(__file__).resolve().parents[3]
@@ -84,8 +85,8 @@ def audit(eval_path: str, grasp: int, gripper_dir: str | None = None, out: str |
         obj = object_model(str(convex), str(mesh_store), params)
     t = stored_trial(a, grasp, trial)
     width = float(a["width"][grasp])
-    obj_t, gripper_t, pose, params_t = apply(t, obj, gripper, a["object_from_gripper"][grasp], width, params)
-    o = simulate(obj_t, gripper_t, pose, width, params_t, protocol_for(params, gripper), keep_trajectory=True)
+    o = evaluate_grasps(obj, gripper, a["object_from_gripper"][grasp][None], np.array([width]), params,
+                        keep_trajectory=True, trials=[t])[0]
     if "trial_success" in a:
         stored = {"success": bool(a["trial_success"][grasp, trial]),
                   "failure": FAILURES[int(a["trial_failure"][grasp, trial])]}

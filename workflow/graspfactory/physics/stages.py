@@ -15,6 +15,7 @@ from ..grippers import Gripper, load_gripper
 from ..stage import read_mesh, run_stage
 from ..store import Array, partial_path, read_arrays, read_meta
 from .decompose import decompose, hull_arrays, read_hulls
+from .engines import engine
 from .engines.sapien import simulate
 from .labels import FAILURES
 from .protocol import ObjectModel, Outcome, object_mass, per_gripper, phase_names
@@ -77,12 +78,22 @@ def _one(args):
     return o
 
 
+def engine_name(params: dict) -> str:
+    """``evaluate.engine`` (stores from before the setting were SAPIEN's)."""
+    return params.get("engine") or "sapien"
+
+
 def evaluate_grasps(obj: ObjectModel, gripper: Gripper, poses: np.ndarray, widths: np.ndarray, params: dict,
                     workers: int = 1, keep_trajectory: bool = False, trials: list | None = None) -> list[Outcome]:
     """Simulate every grasp (at the nominal settings, or each in its own ``trials[i]``, one
-    :class:`~.robust.Trial`); the result does not depend on ``workers`` (one fresh scene each).
-    ``keep_trajectory`` also returns each grasp's states (for recordings)."""
+    :class:`~.robust.Trial`) in ``evaluate.engine``; the result does not depend on ``workers``
+    (SAPIEN: one fresh scene each, in processes; the batched engines: one world each, in one
+    batch). ``keep_trajectory`` also returns each grasp's states (for recordings)."""
     protocol = protocol_for(params, gripper)
+    name = engine_name(params)
+    if name != "sapien":
+        return engine(name).simulate_batch(obj, gripper, np.asarray(poses), np.asarray(widths), params, protocol,
+                                           trials=trials, workers=max(1, int(workers)), keep_trajectory=keep_trajectory)
     tasks = list(zip(poses, widths, trials if trials is not None else [NOMINAL] * len(poses)))
     workers = min(workers, len(tasks))
     if workers <= 1:

@@ -43,8 +43,9 @@ from ..protocol import (VIRTUAL, BatchRun, Check, ObjectModel, Outcome, bar_radi
                         open_width, world_from_gripper_start)
 from ..robust import NOMINAL, apply
 
-#: evaluate.mujoco's settings where the config names none (sources in the config schema)
-DEFAULTS = {"dt": 1 / 240, "iterations": 50, "ls_iterations": 20, "cone": "elliptic", "impratio": 1.0,
+#: evaluate.mujoco's settings where the params hold none (sources in the config schema, which
+#: gives the same defaults)
+DEFAULTS = {"dt": 1 / 240, "iterations": 50, "ls_iterations": 20, "cone": "elliptic", "impratio": 10.0,
             "solver": "Newton", "check_every": 8, "solref_timeconst": 0.01, "hand_armature": 2.0}
 
 
@@ -281,10 +282,28 @@ def setup(obj: ObjectModel, gripper: Gripper, poses: np.ndarray, widths: np.ndar
                  max(float(np.linalg.norm(h - com_local, axis=1).max()) for h in obj.hulls))
 
 
+def shown_links(gripper: Gripper, lay: Layout) -> tuple[list[str], list[list]]:
+    """The bodies a recording shows (palm and pads) and each one's boxes, (half size, pose
+    [x y z qw qx qy qz]) in its frame, as the SAPIEN engine's recordings give them."""
+    kin, pad, fin = gripper.spec["kinematics"], gripper.spec["pad"], gripper.spec["finger"]
+    unit = [1.0, 0.0, 0.0, 0.0]
+    boxes = [[(np.asarray(b["size"], dtype=np.float64) / 2, np.concatenate([b["center"], unit])) for b in gripper.spec["palm"]]]
+    names = ["palm"]
+    tz = kin["tcp_z"] if not lay.four_bar else kin["tcp_z_open"]
+    for side, sign in (("left", -1.0), ("right", 1.0)):
+        names.append(f"{side}_pad" if lay.four_bar else f"{side}_finger")
+        boxes.append([(h, np.concatenate([c, unit])) for c, h in finger_boxes(sign, pad, fin, tz)])
+    return names, boxes
+
+
 def simulate_batch(obj: ObjectModel, gripper: Gripper, poses: np.ndarray, widths: np.ndarray, params: dict,
-                   protocol: dict, trials: list | None = None, workers: int = 1) -> list[Outcome]:
+                   protocol: dict, trials: list | None = None, workers: int = 1,
+                   keep_trajectory: bool = False) -> list[Outcome]:
     """Every grasp (each in its trial, :class:`~..robust.Trial`; nominal without) as one world of
-    one batch; the outcomes do not depend on ``workers`` or on the batch."""
+    one batch; the outcomes do not depend on ``workers`` or on the batch. ``keep_trajectory``
+    also returns each world's states (for recordings)."""
+    import mujoco
+
     from mujoco.batch import Batch, SimulationError
 
     n = len(poses)
@@ -317,6 +336,13 @@ def simulate_batch(obj: ObjectModel, gripper: Gripper, poses: np.ndarray, widths
     batch.forward()
     deep = sd[:, sens["deepest"]]
     run.initial(np.arange(n), np.where(deep[:, 0] > 0, deep[:, 1], 0.0))
+    record = ("sensordata",)
+    if keep_trajectory:
+        names, boxes = shown_links(gripper, lay)
+        bodies = [mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_BODY, b) for b in names]
+        record = ("sensordata", "xpos", "xquat")
+        traj = [{"object": [], "links": [], "phase": [], "time": [], "force": [], "link_names": names,
+                 "link_boxes": boxes} for _ in range(n)]
     while run.running.any():
         ids = np.flatnonzero(run.running)
         fingers, hand, gravity = run.chunk(ids)
@@ -326,13 +352,19 @@ def simulate_batch(obj: ObjectModel, gripper: Gripper, poses: np.ndarray, widths
         control[:, :, lay.finger_act] = fingers
         failed = np.zeros(len(ids), dtype=bool)
         try:
-            rec = batch.rollout(every, control=control, record=("sensordata",), ids=ids)["sensordata"]
-        except SimulationError as e:  # MuJoCo raised in some worlds: unstable there
+            out = batch.rollout(every, control=control, record=record, ids=ids)
+        except SimulationError as e:  # MuJoCo raised in some worlds (which kept their state): unstable there
             failed = np.isin(ids, e.ids)
-            rec = np.full((len(ids), every, m.nsensordata), np.nan)
-            ok = ids[~failed]
-            if len(ok):
-                rec[~failed] = batch.rollout(every, control=control[~failed], record=("sensordata",), ids=ok)["sensordata"]
+            out = {"sensordata": np.full((len(ids), every, m.nsensordata), np.nan)}
+            if keep_trajectory:
+                out.update(xpos=np.full((len(ids), every, m.nbody, 3), np.nan), xquat=np.full((len(ids), every, m.nbody, 4), np.nan))
+            if (~failed).any():
+                rest = batch.rollout(every, control=control[~failed], record=record, ids=ids[~failed])
+                for k, v in rest.items():
+                    out[k][~failed] = v
+        rec = out["sensordata"]
+        if keep_trajectory:
+            _keep(traj, run, ids, out, bodies, lay, sens, dt, every)
         speed = np.linalg.norm(rec[:, :, sens["com_vel"]], axis=2)
         spin = np.linalg.norm(rec[:, :, sens["obj_angvel"]], axis=2)
         finite = np.isfinite(rec).all(axis=2) & ~failed[:, None]
@@ -349,4 +381,26 @@ def simulate_batch(obj: ObjectModel, gripper: Gripper, poses: np.ndarray, widths
             world_from_palm=_poses(last[:, sens["palm_pos"]], last[:, sens["palm_quat"]]),
             world_from_object=_poses(last[:, sens["obj_pos"]], last[:, sens["obj_quat"]]),
             com=last[:, sens["com"]], com_velocity=last[:, sens["com_vel"]]))
-    return run.outcomes()
+    outcomes = run.outcomes()
+    if keep_trajectory:
+        for o, t in zip(outcomes, traj):
+            o.trajectory = {k: (v if k in ("link_names", "link_boxes") else np.asarray(v)) for k, v in t.items()}
+    return outcomes
+
+
+def _keep(traj, run: BatchRun, ids, out, bodies, lay: Layout, sens, dt: float, every: int) -> None:
+    """Append a chunk's states to the trajectories of the worlds still running (before the
+    chunk's check: a world that ends at this check keeps its last chunk)."""
+    xpos, xquat, sd = out["xpos"], out["xquat"], out["sensordata"]
+    for r, w in enumerate(ids):
+        if not run.running[w]:
+            continue
+        t = traj[w]
+        for k in range(every):
+            s = run.step + k
+            t["object"].append(np.concatenate([sd[r, k, sens["obj_pos"]], sd[r, k, sens["obj_quat"]]]))
+            t["links"].append(np.concatenate([xpos[r, k, bodies], xquat[r, k, bodies]], axis=1))
+            t["phase"].append(run.phase_at(int(w), s))
+            t["time"].append((s + 1) * dt)
+        left, right = sd[r, -1, sens["left"]], sd[r, -1, sens["right"]]
+        t["force"].append(((run.step + every - 1) * dt, float(np.linalg.norm(left[1:4]) + np.linalg.norm(right[1:4]))))

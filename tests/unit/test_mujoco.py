@@ -1,0 +1,112 @@
+"""The MuJoCo engine (CPU): the protocol's physical checks, as SAPIEN's tests hold them, and its
+batch's guarantees (labels independent of the batch, the position in it and the threads)."""
+
+import numpy as np
+import pytest
+import trimesh
+
+pytest.importorskip("mujoco")
+
+from test_physics import box_model, face_grasp  # noqa: E402
+
+from graspfactory.physics.engines import mujoco as engine  # noqa: E402
+from graspfactory.physics.protocol import squeeze_force  # noqa: E402
+from graspfactory.physics.robust import NOMINAL, Trial, trials_for  # noqa: E402
+from graspfactory.physics.stages import evaluate_grasps, outcome_dict, protocol_for  # noqa: E402
+
+
+@pytest.fixture(scope="module")
+def params():
+    from graspfactory.config import load_config
+
+    return dict(load_config()["evaluate"], engine="mujoco")
+
+
+def run(obj, g, poses, widths, params, trials=None, workers=1, keep=False):
+    return engine.simulate_batch(obj, g, np.asarray(poses), np.asarray(widths, dtype=np.float64), params,
+                                 protocol_for(params, g), trials=trials, workers=workers, keep_trajectory=keep)
+
+
+@pytest.mark.parametrize("grip", ["panda", "robotiq"])
+def test_face_grasps_on_a_box_succeed_and_hold_still(grip, params, request):
+    g = request.getfixturevalue(grip)
+    cases = ((0.05, 0.0), (0.03, np.pi / 2))
+    out = run(box_model(), g, [face_grasp(g, w, y) for w, y in cases], [w for w, _ in cases], params)
+    for (width, _), o in zip(cases, out):
+        assert o.success and o.failure == "none", (grip, width, o)
+        # MuJoCo's contacts are soft: at solref 0.01 s each pad sinks up to 0.8 mm into the part
+        # under the full grip force (measured 0.45 mm Panda, 0.75 mm 2F-85)
+        assert width - 2e-3 < o.closed_width < width + 1e-3, (grip, width, o.closed_width)
+        expected = 2 * squeeze_force(g, width, min(width + 2 * params["open_clearance"], g.max_width))
+        assert 0.8 * expected < o.mean_contact_force < 1.25 * expected, (grip, width, o.mean_contact_force, expected)
+        # the centre of mass is on the closing axis: nothing turns the box or pulls it through
+        assert o.slip_translation < 0.005 and o.slip_rotation < np.radians(5), (grip, width, o)
+
+
+@pytest.mark.parametrize("grip", ["panda", "robotiq"])
+def test_a_start_inside_the_part_is_an_initial_collision(grip, params, request):
+    g = request.getfixturevalue(grip)
+    width = 0.03
+    obj = box_model((width + 2 * 0.02, 0.03, 0.04))  # the fingers start 15 mm inside each face
+    (o,) = run(obj, g, [face_grasp(g, width)], [width], params)
+    assert (o.success, o.failure, o.failure_phase, o.failure_time) == (False, "initial_collision", 0, 0.0), o
+
+
+@pytest.mark.parametrize("grip", ["panda", "robotiq"])
+def test_very_low_friction_loses_the_grasp(grip, params, request):
+    g = request.getfixturevalue(grip)
+    p = dict(params, friction=0.005)  # 2 x 70-100 N x 0.005 = 0.7-1 N of friction for 2 N of weight
+    (o,) = run(box_model(), g, [face_grasp(g, 0.05)], [0.05], p)
+    assert not o.success and o.failure in ("lost", "slipped"), o
+    assert o.failure_phase >= 1  # it held while gravity was off
+
+
+def test_grasp_past_the_corner_fails_with_no_contact(panda, params):
+    """Coming from above (object -z), the pads stop 1 cm short of the box's top corners (as in
+    SAPIEN's test)."""
+    obj = box_model((0.03, 0.03, 0.03))
+    T = face_grasp(panda, 0.03, yaw=np.pi / 4)
+    T[:3, :3] = T[:3, :3] @ trimesh.transformations.rotation_matrix(np.pi, [1, 0, 0])[:3, :3]
+    T[:3, 3] = np.array([0.0, 0.0, 0.015 + 0.01 + panda.spec["pad"]["length"] / 2]) - float(panda.tcp_z(0.03)) * T[:3, 2]
+    (o,) = run(obj, panda, [T], [0.03], params)
+    assert not o.success and o.failure == "no_contact", o
+
+
+def test_labels_do_not_depend_on_the_batch_its_order_or_the_threads(robotiq, panda, params):
+    """Each grasp's outcome (every figure, to the bit) is the same alone, inside a larger batch at
+    another place, and on two threads; two runs give the same."""
+    obj = box_model()
+    for g in (panda, robotiq):
+        poses = [face_grasp(g, 0.05), face_grasp(g, 0.03, np.pi / 2), face_grasp(g, 0.05, offset=(0, 0.02, 0.0)),
+                 face_grasp(g, 0.04, 0.3, offset=(0.005, 0, 0))]
+        widths = [0.05, 0.03, 0.05, 0.04]
+        trials = [NOMINAL, Trial(0.8, 1.1, 0.9, (0.001, 0.0, -0.001), (0.0, 0.02, 0.0)), NOMINAL,
+                  Trial(1.2, 0.9, 1.1, (0.0, 0.002, 0.0), (0.01, 0.0, 0.03))]
+        batch = [outcome_dict(o) for o in run(obj, g, poses, widths, params, trials)]
+        again = [outcome_dict(o) for o in run(obj, g, poses, widths, params, trials, workers=2)]
+        rev = [outcome_dict(o) for o in run(obj, g, poses[::-1], widths[::-1], params, trials[::-1])][::-1]
+        alone = [outcome_dict(run(obj, g, [poses[i]], [widths[i]], params, [trials[i]])[0]) for i in (1, 3)]
+        assert repr(batch) == repr(again) == repr(rev)
+        assert repr(alone) == repr([batch[1], batch[3]])
+
+
+def test_robust_trials_through_evaluate_grasps_and_a_recording(tmp_path, panda, params):
+    """The stage's entry point runs the engine on the trials, and a recorded re-simulation (with
+    its states) repeats each label, as write_recording checks."""
+    from graspfactory.physics.record import Recorder
+
+    obj = box_model()
+    poses = np.array([face_grasp(panda, 0.05), face_grasp(panda, 0.03, np.pi / 2)])
+    trials = trials_for(dict(params, robust={"trials": 3}), 0, "box", panda.name, np.arange(2))
+    flat = [t for ts in trials for t in ts]
+    out = evaluate_grasps(obj, panda, np.repeat(poses, 3, axis=0), np.repeat([0.05, 0.03], 3), params, trials=flat)
+    again = evaluate_grasps(obj, panda, poses[1:], np.array([0.03]), params, trials=[flat[3]], keep_trajectory=True)[0]
+    assert (again.success, again.failure, again.mean_contact_force) == (out[3].success, out[3].failure,
+                                                                         out[3].mean_contact_force)
+    t = again.trajectory
+    assert len(t["time"]) == len(t["object"]) == len(t["links"]) == len(t["phase"]) > 100
+    assert t["link_names"][0] == "palm" and len(t["link_boxes"]) == len(t["link_names"])
+    rec = Recorder(str(tmp_path / "r.rrd"), "box", panda.name, obj.vertices, obj.faces, {"engine": "mujoco"})
+    rec.log_grasp(3, {"success": again.success}, t)
+    rec.close()
+    assert (tmp_path / "r.rrd").stat().st_size > 0
