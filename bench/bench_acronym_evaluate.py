@@ -28,11 +28,12 @@ Then, to explain the disagreements, per object (``breakdown``; ours and FleX's s
   would score, for a few thresholds. This is a diagnosis, not a setting: the evaluator has no such
   criterion, and choosing its threshold from these labels would be fitting to them.
 
-    python bench/bench_acronym_evaluate.py [--limit 2000] [--threads 2] [--config FILE] [--objects Mug ...]
+    python bench/bench_acronym_evaluate.py [--limit 2000] [--threads 2] [--config FILE] [--engine E] [--objects Mug ...]
                                            [--friction MU] [--shake AMPLITUDE_M FREQUENCY_HZ] [--pad-size MM]
                                            [--baseline RUN] [--name NAME] [--analyse-only RUN]
 
-Diagnoses (the issue asks for the files' own settings; none of these is a setting):
+``--engine`` evaluates in another engine (``evaluate.engine``; bench/bench_engines.py sets the
+runs side by side). Diagnoses (the issue asks for the files' own settings; none of these is a setting):
 ``--friction`` replaces the files' friction; ``--shake`` replaces the Panda protocol's shake (e.g.
 ``0.03 5``: 30 mm at 5 Hz, a peak of 3 g, against the default 15 mm at 2.5 Hz); ``--pad-size``
 cuts the Panda's pads to MM x MM (a copy of the gripper under bench/out/NAME_gripper/).
@@ -245,15 +246,18 @@ def _print_breakdown(name: str, b: dict) -> None:
 def diagnosis_config(args) -> str | None:
     """The config file to evaluate with: --config, or, for --shake, a copy of it (or of the
     defaults) with the Panda's shake replaced, written beside the bench's output."""
-    if args.shake is None:
+    if args.shake is None and args.engine is None:
         return args.config
     cfg = load_config(args.config) if args.config else load_config()
-    amplitude, frequency = args.shake
-    phases = cfg["evaluate"]["protocols"]["franka_panda"]["phases"]
-    shakes = [ph for ph in phases if "shake" in ph]
-    if len(shakes) != 1:
-        raise SystemExit(f"--shake: the Panda protocol has {len(shakes)} shake phases, not one")
-    shakes[0]["shake"] = dict(shakes[0]["shake"], amplitude=amplitude, frequency=frequency)
+    if args.engine:
+        cfg["evaluate"]["engine"] = args.engine
+    if args.shake is not None:
+        amplitude, frequency = args.shake
+        phases = cfg["evaluate"]["protocols"]["franka_panda"]["phases"]
+        shakes = [ph for ph in phases if "shake" in ph]
+        if len(shakes) != 1:
+            raise SystemExit(f"--shake: the Panda protocol has {len(shakes)} shake phases, not one")
+        shakes[0]["shake"] = dict(shakes[0]["shake"], amplitude=amplitude, frequency=frequency)
     path = OUT / f"{args.name}_config.yaml"
     OUT.mkdir(parents=True, exist_ok=True)
     path.write_text(yaml.safe_dump(cfg, sort_keys=False))
@@ -301,6 +305,8 @@ def main():
     ap.add_argument("--config", default=None, help="config file (default: the repository's config.yaml)")
     ap.add_argument("--objects", nargs="+", default=None, help="only these objects (Mug, Table)")
     ap.add_argument("--name", default="acronym_evaluate", help="name of the JSON written under bench/out/")
+    ap.add_argument("--engine", default=None, choices=["sapien", "mujoco", "mjx"],
+                    help="evaluate.engine (default: the config's)")
     ap.add_argument("--friction", type=float, default=None, help="replace the files' friction (diagnosis)")
     ap.add_argument("--shake", type=float, nargs=2, default=None, metavar=("AMPLITUDE_M", "FREQUENCY_HZ"),
                     help="replace the Panda protocol's shake (diagnosis)")

@@ -1,6 +1,6 @@
 """Our evaluator on real Franka Panda executions (GRASPA 1.0), scored against the real outcomes.
 
-    python bench/bench_graspa.py [FOLDER] [--threads 2] [--config FILE] [--name graspa] [--no-cache]
+    python bench/bench_graspa.py [FOLDER] [--threads 2] [--config FILE] [--engine E] [--name graspa] [--no-cache]
 
 FOLDER (default ../shared/validation/graspa) is any folder in GRASPA's layout (``runs/``,
 ``scenes/``, ``objects/``; see ``graspfactory.dataset.graspa``), so a user's own real-robot trials
@@ -162,9 +162,13 @@ def main():
     ap.add_argument("--config", default=None, help="config file (default: the repository's config.yaml)")
     ap.add_argument("--name", default="graspa", help="name of the JSON under bench/out/")
     ap.add_argument("--no-cache", action="store_true", help="rebuild every object's mesh and parts")
+    ap.add_argument("--engine", default=None, choices=["sapien", "mujoco", "mjx"],
+                    help="evaluate.engine (default: the config's)")
     args = ap.parse_args()
     folder = Path(args.folder)
     cfg = load_config(args.config) if args.config else load_config()
+    if args.engine:
+        cfg["evaluate"]["engine"] = args.engine
     panda = load_gripper(PANDA)
     g = read_graspa(folder)
     n = len(g)

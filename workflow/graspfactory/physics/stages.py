@@ -15,7 +15,7 @@ from ..grippers import Gripper, load_gripper
 from ..stage import read_mesh, run_stage
 from ..store import Array, partial_path, read_arrays, read_meta
 from .decompose import decompose, hull_arrays, read_hulls
-from .engines import engine
+from .engines import engine, engine_info
 from .engines.sapien import simulate
 from .labels import FAILURES
 from .protocol import ObjectModel, Outcome, object_mass, per_gripper, phase_names
@@ -238,7 +238,7 @@ def run_evaluate(clusters: str, grasps: str, convex: str, mesh_store: str, gripp
         arrays["width"] = Array(widths, ("grasp",), "m")
         record = robust_summary(labels, params)
         record.update({"mass_kg": obj.mass, "friction": params["friction"], "center_mass": obj.com.tolist(),
-                       "representatives": int(len(reps))})
+                       "representatives": int(len(reps)), "engine": engine_info(engine_name(params))})
         write_recording(recording, object_id, gripper, obj, poses, widths, [lb.outcomes[0] for lb in labels], params,
                         workers, [lb.probability for lb in labels])
         return arrays, record

@@ -23,3 +23,11 @@ def engine(name: str):
     if name not in ENGINES:
         raise ValueError(f"evaluate.engine: unknown engine {name!r} (have: {', '.join(ENGINES)})")
     return importlib.import_module(f"{__name__}.{name}")
+
+
+def engine_info(name: str) -> dict:
+    """The engine and its library's version, stored with the labels."""
+    from importlib.metadata import version
+
+    packages = {"sapien": ["sapien"], "mujoco": ["mujoco-core"], "mjx": ["mujoco-core", "mujoco-mjx", "jax", "jaxlib"]}
+    return {"name": name, "versions": {p: version(p) for p in packages[name]}}

@@ -49,6 +49,11 @@ DEFAULTS = {"dt": 1 / 240, "iterations": 50, "ls_iterations": 20, "cone": "ellip
             "solver": "Newton", "check_every": 8, "solref_timeconst": 0.01, "hand_armature": 2.0}
 
 
+#: the last batch's figures, for benches: worlds, steps simulated (world-steps), seconds spent
+#: compiling the model and stepping
+last_run: dict = {}
+
+
 def settings(params: dict) -> dict:
     return {**DEFAULTS, **(params.get("mujoco") or {})}
 
@@ -309,10 +314,15 @@ def simulate_batch(obj: ObjectModel, gripper: Gripper, poses: np.ndarray, widths
     n = len(poses)
     if n == 0:
         return []
+    import time
+
     mj = settings(params)
     dt, every = float(mj["dt"]), int(mj["check_every"])
+    t0 = time.perf_counter()
     st = setup(obj, gripper, poses, widths, params, trials)
     m, lay = st.model, st.layout
+    t1 = time.perf_counter()
+    steps = 0
     batch = Batch(m, n, nthread=max(1, int(workers)))
     batch.expand("body_pos")[:, lay.palm_body] = st.palm_pos
     mass, inertia = batch.expand("body_mass"), batch.expand("body_inertia")
@@ -350,6 +360,7 @@ def simulate_batch(obj: ObjectModel, gripper: Gripper, poses: np.ndarray, widths
         control = np.zeros((len(ids), every, m.nu))
         control[:, :, :6] = hand
         control[:, :, lay.finger_act] = fingers
+        steps += len(ids) * every
         failed = np.zeros(len(ids), dtype=bool)
         try:
             out = batch.rollout(every, control=control, record=record, ids=ids)
@@ -382,6 +393,8 @@ def simulate_batch(obj: ObjectModel, gripper: Gripper, poses: np.ndarray, widths
             world_from_object=_poses(last[:, sens["obj_pos"]], last[:, sens["obj_quat"]]),
             com=last[:, sens["com"]], com_velocity=last[:, sens["com_vel"]]))
     outcomes = run.outcomes()
+    last_run.clear()
+    last_run.update(worlds=n, steps=steps, model_s=t1 - t0, run_s=time.perf_counter() - t1)
     if keep_trajectory:
         for o, t in zip(outcomes, traj):
             o.trajectory = {k: (v if k in ("link_names", "link_boxes") else np.asarray(v)) for k, v in t.items()}

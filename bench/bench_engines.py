@@ -1,0 +1,254 @@
+"""The physics engines side by side: the same trials in SAPIEN, MuJoCo (C, CPU) and MJX, their
+labels' agreement, the correlation of their success probabilities, their speed, and each engine
+held to its own high-accuracy reference.
+
+    python bench/bench_engines.py [--results results] [--objects a b ...] [--max-grasps N]
+        [--mjx-objects a b ...] [--mjx-grasps 8]
+        [--graspa sapien=graspa mujoco=graspa_mujoco] [--acronym sapien=acronym400 mujoco=acronym400_mujoco]
+        [--name engines]
+
+- **Default objects** (``--results``: a finished SAPIEN run's results/, e.g. the README's first
+  command): for every object and gripper, every stored trial of every evaluated grasp (the trials'
+  settings as the eval store recorded them) runs again in ``mujoco`` (one batch per object and
+  gripper, one thread). Reported: agreement on each trial's label and on the robust label
+  (``success``), Pearson and Spearman correlation of p, both engines' success rates and failure
+  reasons, and MuJoCo's trials and world-steps per CPU second (model compilation apart).
+- **MuJoCo's own reference**: the nominal trials again at half the time step (``check_every``
+  doubled, so the checks fall at the same times) and twice the solver and line-search iterations;
+  agreement of the nominal label (target: 98%).
+- **MJX** (``--mjx-objects``; JAX's CPU backend here): the first ``--mjx-grasps`` grasps' trials
+  of those objects in ``mjx`` against ``mujoco`` on the same trials: label agreement, the largest
+  closed-width difference, and compile and run times.
+- **Real robot and ACRONYM**: the JSONs of ``bench_graspa.py --engine E --name RUN`` and
+  ``bench_acronym_evaluate.py --engine E --name RUN`` runs, one per engine: AUROC of p per engine,
+  and agreement and p correlation between the engines on the same grasps.
+
+Prints tables and writes bench/out/NAME.json. Targets (the engines issue): mujoco at least 40
+trials per second per core, 98% agreement with its reference, 90% robust-label agreement with
+SAPIEN on the default objects, real-robot AUROC within 0.05 of SAPIEN's.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+from scipy.stats import pearsonr, spearmanr
+
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+from _common import OUT, table, write_json  # noqa: E402
+
+from graspfactory.grippers import load_gripper  # noqa: E402
+from graspfactory.physics.audit import stored_trial  # noqa: E402
+from graspfactory.physics.engines import engine  # noqa: E402
+from graspfactory.physics.labels import FAILURES  # noqa: E402
+from graspfactory.physics.stages import object_model, protocol_for  # noqa: E402
+from graspfactory.store import read_arrays, read_meta  # noqa: E402
+
+REPO = Path(__file__).resolve().parent.parent
+GRIPPERS = ("franka_panda", "robotiq_2f85")
+
+
+def _corr(a, b) -> dict:
+    a, b = np.asarray(a, dtype=np.float64), np.asarray(b, dtype=np.float64)
+    if len(a) < 3 or a.std() == 0 or b.std() == 0:
+        return {"pearson": None, "spearman": None}
+    return {"pearson": float(pearsonr(a, b).statistic), "spearman": float(spearmanr(a, b).statistic)}
+
+
+def _failures(outcomes) -> dict:
+    out = {}
+    for o in outcomes:
+        if not o.success:
+            out[o.failure] = out.get(o.failure, 0) + 1
+    return out
+
+
+def reference_params(params: dict) -> dict:
+    """MuJoCo's high-accuracy reference: half the step, the same check times, twice the iterations."""
+    mj = engine("mujoco").settings(params)
+    ref = dict(mj, dt=mj["dt"] / 2, check_every=2 * mj["check_every"], iterations=2 * mj["iterations"],
+               ls_iterations=2 * mj["ls_iterations"])
+    return dict(params, mujoco=ref)
+
+
+def default_objects(results: Path, objects, max_grasps: int | None, mjx_objects, mjx_grasps: int) -> dict:
+    mj = engine("mujoco")
+    rows, mjx_rows = [], []
+    totals = {"trials": 0, "cpu_s": 0.0, "steps": 0, "trial_agree": 0, "robust_agree": 0, "grasps": 0,
+              "nominal": 0, "ref_agree": 0}
+    p_sapien, p_mujoco = [], []
+    for gname in GRIPPERS:
+        gripper = load_gripper(REPO / "data" / "grippers" / gname)
+        for store in sorted((results / "grasps" / gname).glob("*/eval.zarr")):
+            oid = store.parent.name
+            if objects and oid not in objects:
+                continue
+            meta = read_meta(store)
+            if meta["status"] != "ok":
+                continue
+            params = dict(meta["params"], engine="mujoco")
+            a = read_arrays(store)
+            n = len(a["success"]) if max_grasps is None else min(max_grasps, len(a["success"]))
+            k = a["trial_success"].shape[1]
+            obj = object_model(str(results / "objects" / oid / "convex.zarr"), None, params)
+            trials = [stored_trial(a, i, j) for i in range(n) for j in range(k)]
+            poses = np.repeat(a["object_from_gripper"][:n], k, axis=0)
+            widths = np.repeat(a["width"][:n], k)
+            protocol = protocol_for(params, gripper)
+            c0 = time.process_time()
+            out = mj.simulate_batch(obj, gripper, poses, widths, params, protocol, trials=trials, workers=1)
+            cpu = time.process_time() - c0
+            stats = dict(mj.last_run)
+            ts = np.array([o.success for o in out]).reshape(n, k)
+            sa = a["trial_success"][:n]
+            p = ts.mean(axis=1)
+            thr = float(meta["params"]["robust"]["threshold"]) if "robust" in meta["params"] else 0.5
+            robust = p >= thr
+            # MuJoCo's reference on the nominal trials
+            ref = mj.simulate_batch(obj, gripper, a["object_from_gripper"][:n], a["width"][:n],
+                                    reference_params(params), protocol, trials=None, workers=1)
+            ref_ok = np.array([o.success for o in ref])
+            rows.append({"gripper": gname, "object": oid, "parts": len(obj.hulls), "grasps": n, "trials": n * k,
+                         "sapien_trial_success": float(sa.mean()), "mujoco_trial_success": float(ts.mean()),
+                         "trial_agreement": float((ts == sa).mean()),
+                         "sapien_success": float(a["success"][:n].mean()), "mujoco_success": float(robust.mean()),
+                         "robust_agreement": float((robust == a["success"][:n]).mean()),
+                         "mean_p_sapien": float(a["success_probability"][:n].mean()), "mean_p_mujoco": float(p.mean()),
+                         "reference_agreement": float((ref_ok == ts[:, 0]).mean()),
+                         "trials_per_cpu_s": n * k / max(cpu - stats["model_s"], 1e-9),
+                         "steps_per_cpu_s": stats["steps"] / max(cpu - stats["model_s"], 1e-9),
+                         "model_s": stats["model_s"], "cpu_s": cpu,
+                         "sapien_failures": {f: int((a["trial_failure"][:n] == FAILURES.index(f)).sum())
+                                             for f in FAILURES if f != "none" and (a["trial_failure"][:n] == FAILURES.index(f)).any()},
+                         "mujoco_failures": _failures(out)})
+            print(f"{gname} {oid}: {rows[-1]['trial_agreement']:.3f} trial, {rows[-1]['robust_agreement']:.3f} robust, "
+                  f"ref {rows[-1]['reference_agreement']:.3f}, {rows[-1]['trials_per_cpu_s']:.1f} trials/cpu-s", flush=True)
+            p_sapien += a["success_probability"][:n].tolist()
+            p_mujoco += p.tolist()
+            totals["trials"] += n * k
+            totals["cpu_s"] += cpu - stats["model_s"]
+            totals["steps"] += stats["steps"]
+            totals["trial_agree"] += int((ts == sa).sum())
+            totals["robust_agree"] += int((robust == a["success"][:n]).sum())
+            totals["grasps"] += n
+            totals["nominal"] += n
+            totals["ref_agree"] += int((ref_ok == ts[:, 0]).sum())
+            if oid in (mjx_objects or []):
+                mjx_rows.append(mjx_against_mujoco(obj, gripper, poses, widths, trials, params, protocol,
+                                                   min(mjx_grasps, n) * k, out, oid))
+    summary = {"trials": totals["trials"], "grasps": totals["grasps"],
+               "trial_agreement": totals["trial_agree"] / max(totals["trials"], 1),
+               "robust_agreement": totals["robust_agree"] / max(totals["grasps"], 1),
+               "reference_agreement": totals["ref_agree"] / max(totals["nominal"], 1),
+               "trials_per_cpu_s": totals["trials"] / max(totals["cpu_s"], 1e-9),
+               "steps_per_cpu_s": totals["steps"] / max(totals["cpu_s"], 1e-9),
+               "p_correlation": _corr(p_sapien, p_mujoco)}
+    return {"rows": rows, "summary": summary, "mjx": mjx_rows}
+
+
+def mjx_against_mujoco(obj, gripper, poses, widths, trials, params, protocol, n, mujoco_out, oid) -> dict:
+    try:
+        mjx = engine("mjx")
+    except ImportError as e:
+        return {"object": oid, "gripper": gripper.name, "error": f"mjx not importable: {e}"}
+    w0 = time.perf_counter()
+    out = mjx.simulate_batch(obj, gripper, poses[:n], widths[:n], dict(params, engine="mjx"), protocol,
+                             trials=trials[:n], workers=1)
+    wall = time.perf_counter() - w0
+    ref = mujoco_out[:n]
+    same = [(o.success, o.failure) == (r.success, r.failure) for o, r in zip(out, ref)]
+    dw = [abs(o.closed_width - r.closed_width) for o, r in zip(out, ref)
+          if np.isfinite(o.closed_width) and np.isfinite(r.closed_width)]
+    row = {"object": oid, "gripper": gripper.name, "trials": n, "agreement": float(np.mean(same)),
+           "max_closed_width_diff_mm": 1e3 * float(max(dw)) if dw else None, "wall_s": wall,
+           "timing": dict(getattr(mjx, "last_timing", {}))}
+    print(f"mjx {gripper.name} {oid}: {row['agreement']:.3f} agreement with mujoco on {n} trials, {wall:.1f} s", flush=True)
+    return row
+
+
+def _runs(specs) -> dict[str, str]:
+    return dict(s.split("=", 1) for s in specs or [])
+
+
+def real_robot(specs) -> dict:
+    """AUROC of p per engine on the GRASPA runs, and the engines' agreement on the same grasps."""
+    runs = {e: json.loads((OUT / f"{name}.json").read_text()) for e, name in _runs(specs).items()}
+    out = {"per_engine": {}, "pairs": {}}
+    for e, r in runs.items():
+        ov = r["overall"]
+        out["per_engine"][e] = {"grasps": r["grasps"], "auroc_p": ov["grasped"]["p"], "auroc_success": ov["grasped"]["success"],
+                                "auroc_nominal": ov["grasped"]["nominal_success"], "our_rate": ov["our_rate"],
+                                "real_rate": ov["real_rate"], "auroc_p_stability": ov["stability_1"]["p"],
+                                "spearman_rho": r.get("spearman_rho"), "code": r.get("code", {}).get("commit")}
+    names = list(runs)
+    for i, a in enumerate(names):
+        for b in names[i + 1:]:
+            pa, pb = runs[a]["per_grasp"], runs[b]["per_grasp"]
+            sa, sb = np.array(pa["success"]), np.array(pb["success"])
+            out["pairs"][f"{a}-{b}"] = {"robust_agreement": float((sa == sb).mean()),
+                                        "p": _corr(pa["success_probability"], pb["success_probability"]),
+                                        "auroc_p_difference": None if None in (out["per_engine"][a]["auroc_p"], out["per_engine"][b]["auroc_p"])
+                                        else out["per_engine"][a]["auroc_p"] - out["per_engine"][b]["auroc_p"]}
+    return out
+
+
+def acronym(specs) -> dict:
+    """AUROC of p per engine and object on the ACRONYM runs, and the engines' agreement."""
+    runs = _runs(specs)
+    out = {"per_engine": {}, "pairs": {}}
+    for e, name in runs.items():
+        r = json.loads((OUT / f"{name}.json").read_text())
+        out["per_engine"][e] = {k: {"auroc_p": v.get("auroc_p"), "robust_success": v.get("robust_success"),
+                                    "grasps": v.get("grasps")} for k, v in r.get("aucs", {}).items()}
+    names = list(runs)
+    for i, a in enumerate(names):
+        for b in names[i + 1:]:
+            for obj in out["per_engine"][a]:
+                sa_path, sb_path = OUT / f"{runs[a]}_{obj}_eval.zarr", OUT / f"{runs[b]}_{obj}_eval.zarr"
+                if not (sa_path.exists() and sb_path.exists()):
+                    continue
+                x, y = read_arrays(sa_path), read_arrays(sb_path)
+                out["pairs"][f"{a}-{b} {obj}"] = {"robust_agreement": float((x["success"] == y["success"]).mean()),
+                                                  "trial_agreement": float((x["trial_success"] == y["trial_success"]).mean()),
+                                                  "p": _corr(x["success_probability"], y["success_probability"])}
+    return out
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    ap.add_argument("--results", default=str(REPO / "results"))
+    ap.add_argument("--objects", nargs="+", default=None)
+    ap.add_argument("--max-grasps", type=int, default=None, help="per object and gripper (default: all evaluated)")
+    ap.add_argument("--mjx-objects", nargs="*", default=[])
+    ap.add_argument("--mjx-grasps", type=int, default=8)
+    ap.add_argument("--graspa", nargs="*", default=None, metavar="ENGINE=RUN")
+    ap.add_argument("--acronym", nargs="*", default=None, metavar="ENGINE=RUN")
+    ap.add_argument("--name", default="engines")
+    args = ap.parse_args()
+    payload = {}
+    results = Path(args.results)
+    if (results / "grasps").exists():
+        d = default_objects(results, args.objects, args.max_grasps, args.mjx_objects, args.mjx_grasps)
+        payload["default_objects"] = d
+        print(table(d["rows"], ["gripper", "object", "parts", "trials", "sapien_trial_success", "mujoco_trial_success",
+                                "trial_agreement", "robust_agreement", "mean_p_sapien", "mean_p_mujoco",
+                                "reference_agreement", "trials_per_cpu_s", "model_s"]))
+        print("default objects, all:", json.dumps(d["summary"]))
+        if d["mjx"]:
+            print(table(d["mjx"], ["gripper", "object", "trials", "agreement", "max_closed_width_diff_mm", "wall_s"]))
+    if args.graspa:
+        payload["graspa"] = real_robot(args.graspa)
+        print("real robot (GRASPA):", json.dumps(payload["graspa"], indent=1))
+    if args.acronym:
+        payload["acronym"] = acronym(args.acronym)
+        print("ACRONYM:", json.dumps(payload["acronym"], indent=1))
+    print("json:", write_json(args.name, payload))
+
+
+if __name__ == "__main__":
+    main()
