@@ -21,15 +21,20 @@ container-image: "CHANGE_ME/graspfactory:0.2.0"
 default-resources:
   mem_mb: 2000
   runtime: 30                  # minutes
-# Evaluation runs one scene per grasp in worker processes: 8 cores per job. No rule uses a GPU:
-# SAPIEN's GPU PhysX library is not available from the package registries (README, "GPU").
+# Evaluation gets 8 cores per job (SAPIEN runs one scene per grasp in worker processes), whatever
+# the engine: a profile cannot see the config. With evaluate.engine: mjx the evaluate rule also
+# sets Snakemake's `gpu` resource; the executor then requests that many nvidia.com/gpu (amd.com/gpu
+# with gpu_manufacturer: amd) and tolerates the taint nvidia.com/gpu=present:NoSchedule. It refuses
+# a `gpu` without gpu_manufacturer and reads gpu_manufacturer only beside a `gpu`, so the other
+# engines' pods stay CPU pods, kept off the GPU nodes where those carry that taint. For mjx the
+# image must hold JAX's CUDA build.
 set-threads:
   evaluate: 8
   merge: 8
 set-resources:
   decompose: {mem_mb: 4000, runtime: 60}
   cluster: {mem_mb: 8000, runtime: 30}
-  evaluate: {mem_mb: 8000, runtime: 240}
+  evaluate: {mem_mb: 8000, runtime: 240, gpu_manufacturer: nvidia}   # nvidia or amd
   merge: {mem_mb: 16000, runtime: 600}
 # One pod per group of objects for the light per-object stages (as in the SLURM profile).
 groups:

@@ -1,6 +1,6 @@
 # SLURM (snakemake-executor-plugin-slurm): pip install -e ".[cluster]", then
 #   snakemake --profile profiles/slurm --configfile my.yaml
-# Set your account and partition below (or with --default-resources on the command line).
+# Set your account below and your partitions in partitions.yaml (the CPU one and the GPU one).
 executor: slurm
 jobs: 200                     # jobs in the queue at once
 keep-going: true              # one failing object never stops the others
@@ -9,10 +9,17 @@ latency-wait: 60              # shared file systems are slow to show new files
 printshellcmds: false
 default-resources:
   slurm_account: "CHANGE_ME"
-  slurm_partition: "CHANGE_ME"
   mem_mb: 2000
   runtime: 30                 # minutes
-# Heavier stages: evaluation gets 8 cores per job (worker processes, one scene per grasp).
+# Partitions: the plugin picks one per job from partitions.yaml. A job that asks for a GPU (evaluate
+# with evaluate.engine: mjx, whose rule sets Snakemake's `gpu` resource; the plugin submits it with
+# --gpus=1) can only go to a partition with max_gpu > 0; every other job goes to the CPU partition.
+# The GPU request is the rule's, not this profile's: a profile cannot see the config, and a `gpu`
+# here would put evaluate on a GPU whatever the engine. A slurm_partition in default-resources or
+# set-resources would override the choice for the jobs it covers.
+slurm-partition-config: partitions.yaml
+# Heavier stages: evaluation gets 8 cores per job (worker processes, one scene per grasp). These
+# apply whatever the engine (the profile cannot see it): on mjx too, evaluate has 8 CPUs beside its GPU.
 set-threads:
   evaluate: 8
   merge: 8

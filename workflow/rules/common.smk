@@ -12,6 +12,17 @@ wildcard_constraints:
 OBJECTS = {e.object_id: e for e in read_manifest(config["manifest"])}
 GRIPPERS = list(config["grippers"])
 
+# Where evaluate runs. mjx steps many simulations as one batch on a GPU, so its evaluate jobs ask
+# for one with Snakemake's `gpu` resource, which the SLURM executor turns into --gpus and the
+# Kubernetes executor into an nvidia.com/gpu request; sapien and mujoco run on CPUs, and so does mjx
+# pinned to JAX's CPU backend (evaluate.mjx.device: cpu): those name no GPU at all (not even gpu=0:
+# the Kubernetes executor takes any `gpu` key for a GPU pod). A local run needs no --resources for
+# it, since Snakemake limits only the resources its command line gives (README, "Running evaluation
+# where the GPUs are").
+EVALUATE_ENGINE = config["evaluate"].get("engine", "sapien")
+EVALUATE_MJX_DEVICE = (config["evaluate"].get("mjx") or {}).get("device") or "gpu"
+EVALUATE_GPU = {"gpu": 1} if EVALUATE_ENGINE == "mjx" and EVALUATE_MJX_DEVICE.split(":")[0] != "cpu" else {}
+
 
 
 def section_json(section):

@@ -132,6 +132,8 @@ rule evaluate:
         p=section_json("evaluate"),
         seed=config["seed"],
         version=GF_VERSION,
+    # the same for every engine: sapien and mujoco simulate on these CPU threads; mjx steps on the
+    # GPU (EVALUATE_GPU, common.smk), and two CPU threads are enough to feed it
     threads: 2
     log:
         "results/logs/evaluate/{gripper}/{object}.log",
@@ -142,6 +144,7 @@ rule evaluate:
     resources:
         mem_mb=4000,
         runtime=120,
+        **EVALUATE_GPU,
     shell:
         "graspfactory evaluate --clusters {input.clusters:q} --grasps {input.grasps:q} --convex {input.convex:q} "
         "--mesh {input.mesh:q} --gripper {input.spec:q} --object {wildcards.object} --out {output.store:q} "
