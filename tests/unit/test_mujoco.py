@@ -34,9 +34,8 @@ def test_face_grasps_on_a_box_succeed_and_hold_still(grip, params, request):
     out = run(box_model(), g, [face_grasp(g, w, y) for w, y in cases], [w for w, _ in cases], params)
     for (width, _), o in zip(cases, out):
         assert o.success and o.failure == "none", (grip, width, o)
-        # MuJoCo's contacts are soft: at solref 0.01 s each pad sinks up to 0.8 mm into the part
-        # under the full grip force (measured 0.45 mm Panda, 0.75 mm 2F-85)
-        assert width - 2e-3 < o.closed_width < width + 1e-3, (grip, width, o.closed_width)
+        # MuJoCo's contacts are soft: each pad sinks a little into the part under the full grip
+        assert width - 1e-3 < o.closed_width < width + 1e-3, (grip, width, o.closed_width)
         expected = 2 * squeeze_force(g, width, min(width + 2 * params["open_clearance"], g.max_width))
         assert 0.8 * expected < o.mean_contact_force < 1.25 * expected, (grip, width, o.mean_contact_force, expected)
         # the centre of mass is on the closing axis: nothing turns the box or pulls it through
@@ -110,3 +109,14 @@ def test_robust_trials_through_evaluate_grasps_and_a_recording(tmp_path, panda, 
     rec.log_grasp(3, {"success": again.success}, t)
     rec.close()
     assert (tmp_path / "r.rrd").stat().st_size > 0
+
+
+@pytest.mark.parametrize("grip", ["panda", "robotiq"])
+def test_pads_do_not_sink_into_a_light_part(grip, params, request):
+    """MuJoCo's contact softness is mass-normalised: at its default impedance a 5 g part gripped
+    with the full force let each pad sink 5 mm into it. The model's impedance keeps that under the
+    1 mm penetration tolerance (config schema, evaluate.mujoco.solimp)."""
+    g = request.getfixturevalue(grip)
+    (o,) = run(box_model((0.01, 0.03, 0.04), 0.005), g, [face_grasp(g, 0.01)], [0.01], params)
+    assert o.success, o
+    assert 0.5 * (0.01 - o.closed_width) < params["penetration_tolerance"], o.closed_width

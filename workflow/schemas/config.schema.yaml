@@ -469,7 +469,23 @@ properties:
           ls_iterations: {type: integer, minimum: 1, default: 20, description: "Numerical: line-search iterations at most per solver iteration (MuJoCo's default 50)"}
           cone: {enum: [elliptic, pyramidal], default: elliptic, description: "Friction cone. Elliptic: isotropic Coulomb friction, as PhysX's; MuJoCo's modelling guide recommends it 'when grasp stability ... matters' (its default is pyramidal)"}
           impratio: {type: number, exclusiveMinimum: 0, default: 10.0, description: "Ratio of frictional to normal constraint impedance: MuJoCo's modelling guide gives 10 for manipulation, to stiffen the tangential resistance (MuJoCo's soft friction lets a held part creep) without raising the friction coefficient. Between numerical and physical: it sets how fast a part that friction should hold still creeps"}
-          solref_timeconst: {type: number, exclusiveMinimum: 0, default: 0.01, description: "Numerical: s, the contacts' and equalities' constraint time constant (MuJoCo's default 0.02; its modelling guide gives 0.004-0.01 for crisper rigid contacts, and MuJoCo needs at least two time steps, 8.3 ms at 1/240 s). At 0.01 a 70 N pad sinks about 0.45 mm into a part"}
+          solref_timeconst: {type: number, exclusiveMinimum: 0, default: 0.01, description: "Numerical: s, the contacts' and equalities' constraint time constant (MuJoCo's default 0.02; its modelling guide gives 0.004-0.01 for crisper rigid contacts, and MuJoCo needs at least two time steps, 8.3 ms at 1/240 s). See solimp for the measured penetration"}
+          solimp:
+            type: array
+            items: {type: number}
+            minItems: 3
+            maxItems: 3
+            default: [0.99, 0.999, 0.001]
+            description: >
+              Physical target, numerical means: the contacts' impedance (dmin, dmax, width in m;
+              MuJoCo's default 0.9, 0.95, 0.001). The parts are rigid metal and the pads rigid at this
+              scale, so a pad pressing with the full grip force should sink into a part by less than
+              penetration_tolerance (1 mm) however light the part: MuJoCo's softness is mass-normalised,
+              so light parts sink deepest. Measured on a 10 mm box gripped across its faces (per pad,
+              5 g / 50 g / 1 kg): MuJoCo's default 5.6 / 0.9 / 0.16 mm (Panda) and 5.0 / 2.6 / 0.4 mm
+              (2F-85); 0.95, 0.99: 1.8 / 0.5 / 0.08 and 4.4 / 0.8 / 0.2; 0.99, 0.999: 0.6 / 0.2 / 0.01
+              and 0.8 / 0.4 / 0.04, the first to meet the target for both grippers
+          multiccd: {type: boolean, default: true, description: "Numerical: several contact points per convex pair (MuJoCo 4's default). Without it a flat pad on a flat face touches at one point, which resists no torque: measured, the trials then agreed with SAPIEN's on 37% of 60 bearing trials, against 98% with it"}
           hand_armature: {type: number, minimum: 0, default: 2.0, description: "Numerical, stated reason: reflected inertia (kg; kg m^2 for the turns) on each virtual hand joint. MuJoCo integrates a position actuator's stiffness explicitly (implicitfast is implicit in velocity only), which is stable while hand_stiffness x dt^2 / inertia < 4: the palm's own 0.01 kg m^2 about the pivot gives about 170, and the hand shook its parts loose in every turn. At 2, 0.87: stable; the hand still trails its targets by hand_damping / hand_stiffness (20 ms), as in SAPIEN, whose drives are implicit"}
       mjx:
         type: object

@@ -46,7 +46,8 @@ from ..robust import NOMINAL, apply
 #: evaluate.mujoco's settings where the params hold none (sources in the config schema, which
 #: gives the same defaults)
 DEFAULTS = {"dt": 1 / 240, "iterations": 50, "ls_iterations": 20, "cone": "elliptic", "impratio": 10.0,
-            "solver": "Newton", "check_every": 8, "solref_timeconst": 0.01, "hand_armature": 2.0}
+            "solver": "Newton", "check_every": 8, "solref_timeconst": 0.01, "solimp": [0.99, 0.999, 0.001],
+            "hand_armature": 2.0, "multiccd": True}
 
 
 #: the last batch's figures, for benches: worlds, steps simulated (world-steps), seconds spent
@@ -81,7 +82,7 @@ def model_xml(obj: ObjectModel, gripper: Gripper, params: dict, sensors: bool = 
     mj = settings(params)
     kin, pad, fin = gripper.spec["kinematics"], gripper.spec["pad"], gripper.spec["finger"]
     hand_geom = f'contype="1" conaffinity="2" {_contact_attrs(params)}'
-    solref = f'solref="{_f([mj["solref_timeconst"], 1.0])}"'
+    solref = f'solref="{_f([mj["solref_timeconst"], 1.0])}" solimp="{_f(mj["solimp"])}"'
     light = 'mass="0.01" diaginertia="1e-5 1e-5 1e-5"'
     axes = {"x": "1 0 0", "y": "0 1 0", "z": "0 0 1", "yaw": "0 0 1", "roll": "1 0 0", "pitch": "0 1 0"}
     hand_arm = float(mj["hand_armature"])
@@ -160,7 +161,9 @@ def model_xml(obj: ObjectModel, gripper: Gripper, params: dict, sensors: bool = 
   <compiler angle="radian" autolimits="true" inertiafromgeom="auto"/>
   <option timestep="{float(mj['dt'])!r}" gravity="0 0 {-float(params['gravity'])!r}" integrator="implicitfast"
           cone="{mj['cone']}" impratio="{float(mj['impratio'])!r}" solver="{mj['solver']}"
-          iterations="{int(mj['iterations'])}" ls_iterations="{int(mj['ls_iterations'])}"/>
+          iterations="{int(mj['iterations'])}" ls_iterations="{int(mj['ls_iterations'])}">
+    <flag multiccd="{'enable' if mj['multiccd'] else 'disable'}"/>
+  </option>
   <default><geom {solref}/><equality {solref}/></default>
   <asset>{''.join(assets)}</asset>
   <worldbody>
