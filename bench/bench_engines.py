@@ -3,7 +3,7 @@ labels' agreement, the correlation of their success probabilities, their speed, 
 held to its own high-accuracy reference.
 
     python bench/bench_engines.py [--results results] [--objects a b ...] [--max-grasps N]
-        [--mjx-objects a b ...] [--mjx-grasps 8]
+        [--mjx-objects a b ...] [--mjx-grasps 8] [--mujoco JSON]
         [--graspa sapien=graspa mujoco=graspa_mujoco] [--acronym sapien=acronym400 mujoco=acronym400_mujoco]
         [--name engines]
 
@@ -76,7 +76,8 @@ def reference_params(params: dict) -> dict:
     return dict(params, mujoco=ref)
 
 
-def default_objects(results: Path, objects, max_grasps: int | None, mjx_objects, mjx_grasps: int) -> dict:
+def default_objects(results: Path, objects, max_grasps: int | None, mjx_objects, mjx_grasps: int,
+                    mujoco_overrides: dict | None = None) -> dict:
     mj = engine("mujoco")
     rows, mjx_rows = [], []
     totals = {"trials": 0, "cpu_s": 0.0, "steps": 0, "trial_agree": 0, "robust_agree": 0, "grasps": 0,
@@ -92,6 +93,8 @@ def default_objects(results: Path, objects, max_grasps: int | None, mjx_objects,
             if meta["status"] != "ok":
                 continue
             params = dict(meta["params"], engine="mujoco")
+            if mujoco_overrides:
+                params["mujoco"] = {**engine("mujoco").settings(params), **mujoco_overrides}
             a = read_arrays(store)
             n = len(a["success"]) if max_grasps is None else min(max_grasps, len(a["success"]))
             k = a["trial_success"].shape[1]
@@ -228,12 +231,15 @@ def main() -> None:
     ap.add_argument("--mjx-grasps", type=int, default=8)
     ap.add_argument("--graspa", nargs="*", default=None, metavar="ENGINE=RUN")
     ap.add_argument("--acronym", nargs="*", default=None, metavar="ENGINE=RUN")
+    ap.add_argument("--mujoco", default=None, metavar="JSON",
+                    help='evaluate.mujoco settings over the config\'s, e.g. \'{"solimp": [0.95, 0.99, 0.001]}\'')
     ap.add_argument("--name", default="engines")
     args = ap.parse_args()
     payload = {}
     results = Path(args.results)
     if (results / "grasps").exists():
-        d = default_objects(results, args.objects, args.max_grasps, args.mjx_objects, args.mjx_grasps)
+        d = default_objects(results, args.objects, args.max_grasps, args.mjx_objects, args.mjx_grasps,
+                            json.loads(args.mujoco) if args.mujoco else None)
         payload["default_objects"] = d
         print(table(d["rows"], ["gripper", "object", "parts", "trials", "sapien_trial_success", "mujoco_trial_success",
                                 "trial_agreement", "robust_agreement", "mean_p_sapien", "mean_p_mujoco",

@@ -15,7 +15,6 @@ from pathlib import Path
 import numpy as np
 import yaml
 
-from .config import GRIPPER_SCHEMA, validate
 
 
 @dataclass(frozen=True)
@@ -136,6 +135,8 @@ def load_gripper(folder: str | os.PathLike) -> Gripper:
         path = path / "gripper.yaml"
     with open(path) as f:
         spec = yaml.safe_load(f)
+    from .config import GRIPPER_SCHEMA, validate  # here: the physics engines import this module without jsonschema
+
     validate(spec, GRIPPER_SCHEMA, f"gripper {path}")
     if spec["name"] != path.parent.name:
         raise ValueError(f"gripper {path}: name {spec['name']!r} differs from its folder {path.parent.name!r}")
