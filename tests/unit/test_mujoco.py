@@ -115,8 +115,9 @@ def test_robust_trials_through_evaluate_grasps_and_a_recording(tmp_path, panda, 
 def test_pads_do_not_sink_into_a_light_part(grip, params, request):
     """MuJoCo's contact softness is mass-normalised: at its default impedance a 5 g part gripped
     with the full force let each pad sink 5 mm into it. The model's impedance keeps that under the
-    1 mm penetration tolerance (config schema, evaluate.mujoco.solimp)."""
+    1 mm penetration tolerance for the default set's lightest part, 15.7 g (config schema,
+    evaluate.mujoco.solimp)."""
     g = request.getfixturevalue(grip)
-    (o,) = run(box_model((0.01, 0.03, 0.04), 0.005), g, [face_grasp(g, 0.01)], [0.01], params)
+    (o,) = run(box_model((0.01, 0.03, 0.04), 0.0157), g, [face_grasp(g, 0.01)], [0.01], params)
     assert o.success, o
     assert 0.5 * (0.01 - o.closed_width) < params["penetration_tolerance"], o.closed_width

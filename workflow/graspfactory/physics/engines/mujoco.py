@@ -46,7 +46,7 @@ from ..robust import NOMINAL, apply
 #: evaluate.mujoco's settings where the params hold none (sources in the config schema, which
 #: gives the same defaults)
 DEFAULTS = {"dt": 1 / 240, "iterations": 50, "ls_iterations": 20, "cone": "elliptic", "impratio": 10.0,
-            "solver": "Newton", "check_every": 8, "solref_timeconst": 0.01, "solimp": [0.99, 0.999, 0.001],
+            "solver": "Newton", "check_every": 8, "solref_timeconst": 0.01, "solimp": [0.97, 0.995, 0.001],
             "hand_armature": 2.0, "multiccd": True}
 
 
