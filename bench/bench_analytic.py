@@ -36,7 +36,7 @@ itself (success) is compared too.
 Monotonicity: along each axis of each grid (more mass, less friction, less grip force, a longer
 lever arm), a grasp that fails never succeeds at the next harder step.
 
-    python bench/bench_analytic.py [--grippers franka_panda robotiq_2f85] [--turn 0.05]
+    python bench/bench_analytic.py [--grippers franka_panda robotiq_2f85] [--turn 0.05] [--engine mujoco]
         [--config my.yaml --grids rotation --name analytic_patch]   # e.g. a torsional patch
 """
 
@@ -57,7 +57,7 @@ from _common import table, write_json  # noqa: E402
 
 from graspfactory.config import load_config  # noqa: E402
 from graspfactory.grippers import load_gripper  # noqa: E402
-from graspfactory.physics.engines.sapien import simulate  # noqa: E402
+from graspfactory.physics.stages import evaluate_grasps  # noqa: E402
 from graspfactory.physics.protocol import ObjectModel  # noqa: E402
 from graspfactory.physics.protocol import squeeze_force  # noqa: E402
 from graspfactory.physics.stages import protocol_for  # noqa: E402
@@ -104,7 +104,8 @@ def hand_motion(gripper, params: dict, protocol: dict, window: float = 0.025) ->
     mesh, width = shapes()["box"]
     o = simulate(part(mesh, 0.2), gripper, grasp(gripper, width, 0.0), width, dict(params, friction=1.0), protocol,
                  keep_trajectory=True)
-    tr, dt = o.trajectory, params["dt"]
+    tr = o.trajectory
+    dt = float(np.median(np.diff(tr["time"])))  # the engine's step
     palm = tr["links"][:, tr["link_names"].index("palm")]
     rot = Rotation.from_quat(palm[:, 3:7], scalar_first=True).as_matrix()  # SAPIEN's quaternions are wxyz
     tcp = palm[:, :3] + rot[:, :, 2] * float(gripper.tcp_z(width))
@@ -156,6 +157,12 @@ def scaled(gripper, s: float):
     return replace(gripper, spec=spec)
 
 
+def simulate(obj, gripper, T, width, params, protocol, keep_trajectory=False):
+    """One grasp in ``evaluate.engine`` (``protocol`` is the params' own for the gripper)."""
+    return evaluate_grasps(obj, gripper, np.asarray(T)[None], np.array([float(width)]), params,
+                           keep_trajectory=keep_trajectory)[0]
+
+
 def run_case(gripper, params, protocol, mesh, width, mass, mu, s, r):
     g = scaled(gripper, s)
     p = dict(params, friction=mu)
@@ -189,9 +196,12 @@ def main() -> int:
     ap.add_argument("--turn", type=float, default=0.05, help="rad of turn in the hand that is no longer 'still'")
     ap.add_argument("--config", help="config file (its evaluate section), e.g. to set patch_radius or pcm")
     ap.add_argument("--grids", nargs="+", default=["linear", "rotation"], choices=["linear", "rotation"])
+    ap.add_argument("--engine", default=None, choices=["sapien", "mujoco", "mjx"], help="evaluate.engine (default: the config's)")
     ap.add_argument("--name", default="analytic", help="bench/out/NAME.json")
     args = ap.parse_args()
     params = (load_config(args.config) if args.config else load_config())["evaluate"]
+    if args.engine:
+        params["engine"] = args.engine
     result = {"params": params, "turn_threshold_rad": args.turn, "band": BAND, "grippers": {}}
     for gname in args.grippers:
         gripper = load_gripper(REPO / "data" / "grippers" / gname)
