@@ -363,3 +363,32 @@ def test_bad_config_is_refused_with_the_key(tmp_path):
     (wd / "config.yaml").write_text(yaml.safe_dump(cfg))
     p = run(["-n", "--cores", "1"], wd, check=False)
     assert p.returncode != 0 and "reduction" in p.stdout + p.stderr
+
+
+def test_the_mujoco_engine_runs_the_evaluate_stage_deterministically(first_run, tmp_path):
+    """With ``evaluate.engine: mujoco`` the evaluate rule reruns (the engine is a setting stored
+    with the labels) and writes the same kind of store, its record naming the engine; two
+    directories give the same bytes, on 2 threads and on 1; audit replays a trial in it."""
+    wd, _ = first_run
+    stores = {}
+    for name, cores in (("m1", "2"), ("m2", "1")):
+        wd2 = tmp_path / name
+        shutil.copytree(wd, wd2, symlinks=True, ignore=shutil.ignore_patterns(".snakemake"))
+        cfg = yaml.safe_load((wd2 / "config.yaml").read_text())
+        cfg["evaluate"]["engine"] = "mujoco"
+        (wd2 / "config.yaml").write_text(yaml.safe_dump(cfg))
+        targets = [f"results/grasps/{g}/kingpin_nut/eval.zarr" for g in ("franka_panda", "robotiq_2f85")]
+        run(["--cores", cores, "--forcerun", "evaluate", *targets], wd2)
+        stores[name] = {p: hashlib.sha256(f.read_bytes()).hexdigest() for t in targets
+                        for f in sorted((wd2 / t).rglob("*")) if f.is_file() for p in [str(f.relative_to(wd2))]}
+    assert stores["m1"] == stores["m2"]
+    store = tmp_path / "m1/results/grasps/franka_panda/kingpin_nut/eval.zarr"
+    meta = read_meta(store)
+    assert meta["status"] == "ok" and meta["params"]["engine"] == "mujoco"
+    assert meta["record"]["engine"]["name"] == "mujoco" and "mujoco-core" in meta["record"]["engine"]["versions"]
+    a = read_arrays(store)
+    assert a["trial_success"].shape == (EVALUATED, TRIALS)
+    assert (tmp_path / "m1/results/grasps/franka_panda/kingpin_nut/eval.rrd").stat().st_size > 0
+    p = subprocess.run([str(Path(sys.executable).parent / "graspfactory"), "audit", str(store), "2", "--trial", "1",
+                        "--gripper", str(REPO / "data/grippers/franka_panda")], capture_output=True, text=True, env=ENV)
+    assert p.returncode == 0 and "reproduced" in p.stdout, p.stdout + p.stderr
