@@ -15,7 +15,7 @@ friction. About the closing axis the pads must also give the torque
 (the Panda turns the grasp on its side about it) and gravity's and the motion's lever arm
 (``L_z`` along the approach axis).
 
-**The capacity.** Each pad presses with ``N`` (``scene.squeeze_force``), so friction carries
+**The capacity.** Each pad presses with ``N`` (``protocol.squeeze_force``), so friction carries
 ``F_max = 2 mu N`` across the pads. A uniformly pressed contact resists a twist with
 ``tau_max = 2 mu N k``, ``k`` the mean distance of the contact from its centre: the pad's whole
 rectangle on a flat face (box, hexagonal prism across its flats), a line along the pad's length
