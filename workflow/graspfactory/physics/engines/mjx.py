@@ -36,21 +36,43 @@ state at the start of the last substep, as in the ``mujoco`` engine. The per-ste
 are likewise the state at the start of each step (``cvel`` of the object, at its centre of mass).
 
 Precision: float64 (``jax.enable_x64``, scoped to this engine's calls: other JAX code in the
-process keeps its own setting). MuJoCo's C engine computes in double; in float32, MJX's labels
-on the tests' boxes still agree, but closed widths differ by up to a few tenths of a millimetre
-(the stiff drives and contacts amplify rounding) against about 1e-5 m in float64 (measured in
-``tests/unit/test_mjx.py``). The labels that remain differ from the ``mujoco`` engine's where
-the two collide differently: MuJoCo C's mesh collisions (``multiccd``) and MJX's convex
-collider give a pad's face different contact points, and the solvers differ in details
-(MJX's Newton solver has no sparse path or noslip), so borderline grasps can go either way.
+process keeps its own setting). Measured on the tests' boxes (``tests/unit/test_mjx.py``, CPU):
+the labels are MuJoCo C's in float32 and in float64 alike, and so are the closed widths, within
+0.06 mm (Panda) and about 0.5 mm (2F-85) in either precision, float32 and float64 differing from each
+other by up to 0.06 mm. What float64 buys is the motion that follows where a part pivots (below):
+it diverges from MuJoCo C's sooner in float32 (a dropped box turned 1.9 rad in float32, 0.26 rad
+in float64, 1e-4 rad in MuJoCo C; a held one slipped 5.9, 1.5 and 0.16 mm), and on the CPU it
+costs no measurable step or compile time. (On a GPU float32 is faster: :data:`FLOAT64` is the
+switch for a bench.)
+
+What differs from the ``mujoco`` engine's labels is the collision, not the precision: for a pad
+lying flat on a face, MuJoCo C's mesh collision (``multiccd``) gives four contact points per
+geom pair, MJX's convex collider one (its separating-axis test takes the face-face tie for an
+edge-edge contact), so a part held by two such pads can turn about the closing axis, resisted
+only by the other geom pairs in contact: the 2F-85 closed up to 0.5 mm wider than in MuJoCo C
+(a turn of 1 degree about the approach axis widens a 5 x 3 cm box by that), and slip and
+rotation figures differ by more than the widths do. Borderline grasps can
+therefore get other labels. (The solvers agree in kind: Newton, elliptic cones, the same
+impedances, the per-world constants from ``mj_setConst``.) Within MJX, an outcome does not depend on the
+other worlds of the batch, but it is not the same to the bit at another batch size (XLA's CPU
+code for a batch of one rounds differently from a batch of four: 4e-7 m in a closed width);
+two runs of one batch are identical.
+
+The initial-collision check reads the contacts of the first step, which are computed before
+anything moves (the state the ``mujoco`` engine's ``mj_forward`` sees), so it needs no compile of
+its own.
 
 Settings: ``evaluate.mjx.impl`` ("jax", the default, or "warp" where warp-lang is installed,
-passed to ``mjx.put_model``) and ``evaluate.mjx.device`` (a JAX platform, e.g. "cpu" or "gpu",
+passed to ``mjx.put_model``; untested, as warp-lang is not installed here, and the contact
+reading raises a clear error if warp's data does not hold MJX's JAX contact arrays) and ``evaluate.mjx.device`` (a JAX platform, e.g. "cpu" or "gpu",
 optionally "gpu:1"; None: JAX's default device). The model's numerical settings are
 ``evaluate.mujoco``'s, the same model as the C engine's.
 
-Compiled chunk functions are cached per process, keyed by the model's structure and sizes and
-the batch size; :data:`last_timing` gives the last call's compile and run times (for benches).
+Compiled chunk functions are cached per process (:data:`CACHE_SIZE`), keyed by the model's
+structure and sizes, which include the batch size and the object's convex parts (so each object
+compiles once; about 40 s on two CPU cores for the tests' boxes, the step itself then taking
+milliseconds); :data:`last_timing` gives the last call's compile and run times (for benches).
+``workers`` is accepted for the engines' common signature and not used: XLA runs its own threads.
 """
 
 from __future__ import annotations
@@ -70,6 +92,9 @@ last_timing: dict = {}
 #: float64 (see the module docstring); module-level so that a bench can compare float32
 FLOAT64 = True
 
+#: compiled chunks kept per process (each object's model compiles its own: its convex parts'
+#: sizes are the model's shapes)
+CACHE_SIZE = 8
 _COMPILED: dict = {}
 
 
@@ -160,7 +185,7 @@ def _put_model(m, impl: str, device):
 class _Static:
     """Model indices the compiled functions use (numpy, so they are constants in the trace)."""
 
-    def __init__(self, m, lay, gripper: Gripper):
+    def __init__(self, m, lay):
         import mujoco
 
         self.obj = lay.obj_body
@@ -182,21 +207,35 @@ class _Static:
         # bodies whose poses come back every step (trajectories): the object, palm, pads
         self.shown = np.array([self.obj, self.palm] + self.pads)
 
+    def key(self) -> tuple:
+        return (self.obj, self.palm, tuple(self.pads), self.geom_body.tobytes(), self.hand_body.tobytes(),
+                self.qadr.tobytes(), self.dadr.tobytes())
 
-def _contacts(m, d, s: _Static):
-    """Per contact: active hand-object (bool), dist, the two bodies and the world-frame force on
-    the object."""
+
+def _active(d, s: _Static):
+    """Per contact: whether it is an active (``dist < 0``) hand-object contact, its dist and its
+    two geoms' bodies."""
     import jax.numpy as jnp
-    from mujoco.mjx._src import support
 
-    c = d._impl.contact
-    ncon = c.dist.shape[0]
+    c = getattr(d._impl, "contact", None)
+    if c is None:
+        raise ValueError(f"engine mjx: this engine reads contacts from MJX's JAX data; the {d.impl} "
+                         "implementation's data lays them out otherwise, which it does not read (use impl 'jax')")
     body = jnp.asarray(s.geom_body)[c.geom]  # (ncon, 2)
     hand = jnp.asarray(s.hand_body)[body]
     is_obj = body == s.obj
-    hand_obj = (hand[:, 0] & is_obj[:, 1]) | (hand[:, 1] & is_obj[:, 0])
-    active = (c.dist < 0) & hand_obj
-    force = jnp.zeros((ncon, 3), dtype=c.dist.dtype)
+    active = (c.dist < 0) & ((hand[:, 0] & is_obj[:, 1]) | (hand[:, 1] & is_obj[:, 0]))
+    return active, c.dist, body
+
+
+def _contacts(m, d, s: _Static):
+    """:func:`_active`, and each contact's world-frame force on the object."""
+    import jax.numpy as jnp
+    from mujoco.mjx._src import support
+
+    active, dist, body = _active(d, s)
+    c = d._impl.contact
+    force = jnp.zeros((dist.shape[0], 3), dtype=dist.dtype)
     for dim in sorted(set(np.asarray(c.dim).tolist())):
         f, idx = support.contact_force_dim(m, d, int(dim))
         if len(idx):
@@ -204,8 +243,7 @@ def _contacts(m, d, s: _Static):
             # the frame is the one geom 2 receives
             world = jnp.einsum("ki,kij->kj", f[:, :3], c.frame[idx].reshape(-1, 3, 3))
             force = force.at[idx].set(world)
-    on_obj = jnp.where(is_obj[:, 1:2], force, -force)
-    return active, c.dist, body, on_obj
+    return active, dist, body, jnp.where((body[:, 1] == s.obj)[:, None], force, -force)
 
 
 def _observe(m, d, q, qd, s: _Static):
@@ -234,75 +272,62 @@ def _observe(m, d, q, qd, s: _Static):
 
 
 def _motion(d, s: _Static):
+    """Per step: the object's speed and spin, whether the state is finite, the shown bodies'
+    poses, and the deepest hand-object contact (the first step's is the initial check's)."""
     import jax.numpy as jnp
 
     v = d.cvel[s.obj]
     finite = jnp.all(jnp.isfinite(d.qpos)) & jnp.all(jnp.isfinite(d.qvel)) & jnp.all(jnp.isfinite(v))
-    return jnp.linalg.norm(v[3:]), jnp.linalg.norm(v[:3]), finite, d.xpos[s.shown], d.xquat[s.shown]
+    active, dist, _ = _active(d, s)
+    return (jnp.linalg.norm(v[3:]), jnp.linalg.norm(v[:3]), finite, d.xpos[s.shown], d.xquat[s.shown],
+            jnp.min(jnp.where(active, dist, 0.0)))
 
 
 def _functions(s: _Static):
-    """The batched initial check and chunk (not yet jitted)."""
+    """The batched chunk (not yet jitted)."""
     import jax
-    import jax.numpy as jnp
     from mujoco import mjx
 
     def world_model(base, fields, gravcomp):
         return base.replace(**fields, body_gravcomp=gravcomp)
 
-    def initial(base, fields, gravcomp, d):
-        def one(fields, gravcomp, d):
-            m = world_model(base, fields, gravcomp)
-            d = mjx.collision(m, mjx.kinematics(m, d))
-            active, dist, _, _ = _contacts_geometry(m, d, s)
-            return jnp.min(jnp.where(active, dist, jnp.inf)), jnp.any(active)
-
-        return jax.vmap(one)(fields, gravcomp, d)
-
     def chunk(base, fields, gravcomp, d, ctrl):
         def one(fields, gravcomp, d, ctrl):
             m = world_model(base, fields, gravcomp)
 
-            def body(d, u):
+            def body(carry, u):
+                d = carry[0]
+                q, qd = d.qpos, d.qvel  # the state this step starts from
                 d = mjx.step(m, d.replace(ctrl=u))
-                return d, _motion(d, s)
+                return (d, q, qd), _motion(d, s)
 
-            d, head = jax.lax.scan(body, d, ctrl[:-1])
-            q, qd = d.qpos, d.qvel
-            d = mjx.step(m, d.replace(ctrl=ctrl[-1]))
-            last = _motion(d, s)
-            per_step = jax.tree_util.tree_map(lambda h, x: jnp.concatenate([h, x[None]]), head, last)
+            (d, q, qd), per_step = jax.lax.scan(body, (d, d.qpos, d.qvel), ctrl)
             return d, per_step, _observe(m, d, q, qd, s)
 
         return jax.vmap(one)(fields, gravcomp, d, ctrl)
 
-    return initial, chunk
+    return chunk
 
 
-def _contacts_geometry(m, d, s: _Static):
-    """Active hand-object contacts and their dist, without forces (before any solve)."""
-    import jax.numpy as jnp
-
-    c = d._impl.contact
-    body = jnp.asarray(s.geom_body)[c.geom]
-    hand = jnp.asarray(s.hand_body)[body]
-    is_obj = body == s.obj
-    active = (c.dist < 0) & ((hand[:, 0] & is_obj[:, 1]) | (hand[:, 1] & is_obj[:, 0]))
-    return active, c.dist, body, None
-
-
-def _compiled(kind: str, fn, args, key_extra) -> tuple[object, float]:
+def _compiled(fn, args, key_extra) -> tuple[object, float]:
     """``fn`` jitted and compiled for ``args``, from the cache where it is there: (compiled,
-    seconds spent compiling)."""
+    seconds spent compiling). The key is the arguments' structure (the model's static fields
+    included) and shapes, and ``key_extra``."""
     import jax
 
     leaves, tree = jax.tree_util.tree_flatten(args)
-    key = (kind, tree, tuple((np.shape(x), str(getattr(x, "dtype", type(x)))) for x in leaves), key_extra)
+    key = (tree, tuple((np.shape(x), str(x.dtype)) for x in leaves), key_extra)
     if key in _COMPILED:
+        _COMPILED[key] = _COMPILED.pop(key)  # most recently used last
         return _COMPILED[key], 0.0
     t0 = time.perf_counter()
-    compiled = jax.jit(fn).lower(*args).compile()
+    try:
+        compiled = jax.jit(fn).lower(*args).compile()
+    except NotImplementedError as e:  # MJX traces what it cannot step only here
+        raise ValueError(f"engine mjx: MJX cannot step this model: {e}") from e
     _COMPILED[key] = compiled
+    while len(_COMPILED) > CACHE_SIZE:
+        _COMPILED.pop(next(iter(_COMPILED)))
     return compiled, time.perf_counter() - t0
 
 
@@ -337,7 +362,7 @@ def _simulate(obj, gripper, poses, widths, params, protocol, trials, impl, devic
     dt, every = float(mj["dt"]), int(mj["check_every"])
     st = _setup(obj, gripper, poses, widths, params, trials)
     m, lay = st.model, st.layout
-    s = _Static(m, lay, gripper)
+    s = _Static(m, lay)
     base = _put_model(m, impl, device)
     real = jnp.float64 if FLOAT64 else jnp.float32
     put = (lambda x: jax.device_put(x, device)) if device is not None else jnp.asarray
@@ -356,14 +381,9 @@ def _simulate(obj, gripper, poses, widths, params, protocol, trials, impl, devic
     ctrl0[:, lay.finger_act] = st.start_q
     qpos, ctrl0 = put(st.qpos.astype(real)), put(ctrl0.astype(real))
     data = jax.vmap(lambda q, u: d0.replace(qpos=q, qvel=jnp.zeros_like(d0.qvel), ctrl=u))(qpos, ctrl0)
-    initial, chunk = _functions(s)
-    key = (n, every, impl, str(device), bool(FLOAT64))
-    gc = put(gravcomp.astype(real))
-    fn, c = _compiled("initial", initial, (base, fields, gc, data), key)
-    compile_s += c
-    deepest, found = (np.asarray(x) for x in fn(base, fields, gc, data))
+    chunk = _functions(s)
+    key = (every, impl, str(device), bool(FLOAT64), s.key())
     run = BatchRun(gripper, params, protocol, dt, every, st.start_q, st.gains, st.limit, st.obj_radius)
-    run.initial(np.arange(n), np.where(found, deepest, 0.0))
     ids = np.arange(n)
     traj = _trajectories(gripper, lay, n) if keep else None
     chunk_fn = None
@@ -376,11 +396,14 @@ def _simulate(obj, gripper, poses, widths, params, protocol, trials, impl, devic
         control[:, :, lay.finger_act] = fingers
         args = (base, fields, put(gravcomp.astype(real)), data, put(control.astype(real)))
         if chunk_fn is None:
-            chunk_fn, c = _compiled("chunk", chunk, args, key)
+            chunk_fn, c = _compiled(chunk, args, key)
             compile_s += c
         data, per_step, obs = chunk_fn(*args)
-        speed, spin, finite, xpos, xquat = (np.asarray(x) for x in per_step)
+        speed, spin, finite, xpos, xquat, deepest = (np.array(x) for x in per_step)
+        if steps == 0:  # the first step's contacts are the start's, which no step has moved yet
+            run.initial(ids, deepest[:, 0].astype(np.float64))
         obs = {k: np.asarray(v, dtype=np.float64) if v.dtype != bool else np.asarray(v) for k, v in obs.items()}
+        finite[:, -1] &= np.all([np.isfinite(v).reshape(n, -1).all(axis=1) for v in obs.values()], axis=0)
         if keep:
             _keep(traj, run, xpos, xquat, obs, dt, every)
         run.motion(ids, speed.astype(np.float64), spin.astype(np.float64), finite)
@@ -398,7 +421,7 @@ def _simulate(obj, gripper, poses, widths, params, protocol, trials, impl, devic
 def _check(obs: dict, finite: np.ndarray) -> Check:
     """The protocol's check from the observations; worlds whose state is not finite (already
     unstable, so the check ignores them) get a harmless pose."""
-    bad = ~finite | ~np.all([np.isfinite(v).reshape(len(finite), -1).all(axis=1) for v in obs.values()], axis=0)
+    bad = ~finite
     o = {k: v.copy() for k, v in obs.items()}
     for k in ("palm_quat", "obj_quat"):
         o[k][bad] = [1.0, 0.0, 0.0, 0.0]

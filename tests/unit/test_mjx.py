@@ -1,0 +1,151 @@
+"""The MJX engine against the MuJoCo C engine on boxes (JAX's CPU backend).
+
+Each gripper's model compiles once here (about 40 s each on a loaded 2-core CPU; a batch of
+four then runs its 300 steps in about 3 s), and the batch-independence test compiles once more
+for its batch of one; the protocol is shortened (the same for both engines) to keep the runs
+short."""
+
+import dataclasses
+
+import numpy as np
+import pytest
+
+pytest.importorskip("mujoco.mjx")
+
+from graspfactory.physics.engines import mjx as engine  # noqa: E402
+from graspfactory.physics.engines import mujoco as c_engine  # noqa: E402
+from graspfactory.physics.robust import Trial  # noqa: E402
+from graspfactory.physics.stages import protocol_for  # noqa: E402
+
+from test_physics import box_model, face_grasp  # noqa: E402
+
+# closed_width tolerance (m), MJX against MuJoCo C. Measured on these grasps: Panda up to
+# 5.7e-5 in float64 (1.7e-6 in float32), 2F-85 up to 5.0e-4 (4.4e-4 in float32); float32 and
+# float64 differ from each other by up to 6e-5, so rounding is not what separates the engines.
+# The collider is: on a pad lying flat on a face, MuJoCo C's mesh collision gives four contact
+# points per geom pair and MJX's convex collider one (its separating-axis test takes the
+# face-face tie for an edge contact), so the box can turn a little between the pads, which
+# widens the opening they close to (a turn of 1 degree about the approach axis widens the
+# 5 x 3 cm box by 0.5 mm). 1 mm: twice the largest measured, and the band the MuJoCo engine's
+# own tests allow about the grasp width.
+WIDTH_TOL = {"franka_panda": 1e-3, "robotiq_2f85": 1e-3}
+
+
+def short(protocol: dict, scale: float = 0.4) -> dict:
+    """The gripper's protocol with every phase ``scale`` as long (the same moves, faster)."""
+    return dict(protocol, phases=[dict(p, duration=p["duration"] * scale) for p in protocol["phases"]])
+
+
+@pytest.fixture(scope="module")
+def params():
+    from graspfactory.config import load_config
+
+    return dict(load_config()["evaluate"], mjx={"impl": "jax", "device": "cpu"})
+
+
+def grasps(g):
+    """Two face grasps that hold (the second with a heavier box, less grip force and less
+    friction: the per-world model fields), a TCP 12 mm off centre along the closing axis (the
+    left pad starts 7 mm inside the box: initial_collision), and a grasp at friction x 0.004
+    (the box slides out: lost)."""
+    poses = np.stack([face_grasp(g, 0.05), face_grasp(g, 0.03, np.pi / 2), face_grasp(g, 0.05, offset=(0.012, 0, 0)),
+                      face_grasp(g, 0.05)])
+    widths = np.array([0.05, 0.03, 0.05, 0.05])
+    trials = [Trial(), Trial(mass_scale=1.3, force_scale=0.9, friction_scale=0.8), Trial(),
+              Trial(friction_scale=0.004)]
+    return poses, widths, trials
+
+
+EXPECTED = [(True, "none"), (True, "none"), (False, "initial_collision"), (False, "lost")]
+
+
+@pytest.fixture(scope="module")
+def runs(params, panda, robotiq):
+    """Each gripper's batch in both engines and MJX's timing, run when a test first asks."""
+    done = {}
+
+    def get(name):
+        if name not in done:
+            g = {"franka_panda": panda, "robotiq_2f85": robotiq}[name]
+            poses, widths, trials = grasps(g)
+            prot = short(protocol_for(params, g))
+            ref = c_engine.simulate_batch(box_model(), g, poses, widths, params, prot, trials)
+            got = engine.simulate_batch(box_model(), g, poses, widths, params, prot, trials)
+            done[name] = (ref, got, dict(engine.last_timing))
+        return done[name]
+
+    return get
+
+
+@pytest.mark.parametrize("grip", ["franka_panda", "robotiq_2f85"])
+def test_labels_and_closed_widths_match_mujoco(grip, runs, params):
+    ref, got, timing = runs(grip)
+    assert [(o.success, o.failure) for o in ref] == EXPECTED, ref  # the cases are what they claim
+    dt_check = params["dt"] * c_engine.settings(params)["check_every"]
+    for i, (a, b) in enumerate(zip(ref, got)):
+        assert (b.success, b.failure, b.failure_phase) == (a.success, a.failure, a.failure_phase), (grip, i, a, b)
+        if a.failure != "none":
+            assert abs(b.failure_time - a.failure_time) <= 2 * dt_check + 1e-9, (grip, i, a, b)
+        if a.failure != "initial_collision":
+            assert b.closed_width == pytest.approx(a.closed_width, abs=WIDTH_TOL[grip]), (grip, i, a, b)
+            assert b.contact_duration == pytest.approx(a.contact_duration, abs=2 * dt_check), (grip, i, a, b)
+        else:
+            assert np.isnan(b.closed_width)
+    # the squeeze: each pad's drive at its limit in both engines (2 pads x the grip force, within 10 %)
+    for i in (0, 1):
+        assert got[i].mean_contact_force == pytest.approx(ref[i].mean_contact_force, rel=0.1), (grip, i)
+    assert timing["compile_s"] > 0 and timing["run_s"] > 0 and timing["n"] == 4
+
+
+def _same(a, b) -> bool:
+    da, db = dataclasses.asdict(a), dataclasses.asdict(b)
+    return all(da[k] == db[k] or (isinstance(da[k], float) and np.isnan(da[k]) and np.isnan(db[k])) for k in da)
+
+
+def test_a_grasp_does_not_depend_on_its_batch(runs, params, panda):
+    """The second grasp alone (a batch of one: its own compile) gets the label it got as the
+    second world of four, with nearly the same figures; a second run of the same batch, from the
+    compiled cache, gives the same outcome to the bit."""
+    obj = box_model()
+    poses, widths, trials = grasps(panda)
+    prot = short(protocol_for(params, panda))
+    in_batch = runs("franka_panda")[1][1]
+    alone = engine.simulate_batch(obj, panda, poses[1:2], widths[1:2], params, prot, trials[1:2])[0]
+    assert engine.last_timing["compile_s"] > 0
+    assert (alone.success, alone.failure, alone.failure_phase, alone.contact_duration) == \
+        (in_batch.success, in_batch.failure, in_batch.failure_phase, in_batch.contact_duration)
+    # not to the bit: XLA's CPU code for a batch of one rounds differently from a batch of four
+    # (measured: closed width 4e-7 m, slip 6e-7 m, mean force 0.1 N of 127, the box's turn
+    # 0.3 mrad of 3 mrad), so the same labels and nearly the same figures
+    assert alone.closed_width == pytest.approx(in_batch.closed_width, abs=1e-5)
+    assert alone.slip_translation == pytest.approx(in_batch.slip_translation, abs=1e-4)
+    assert alone.mean_contact_force == pytest.approx(in_batch.mean_contact_force, rel=0.01)
+    again = engine.simulate_batch(obj, panda, poses[1:2], widths[1:2], params, prot, trials[1:2],
+                                  keep_trajectory=True)[0]
+    assert engine.last_timing["compile_s"] == 0.0  # cached: the recording comes from the same compile
+    t, again.trajectory = again.trajectory, {}
+    assert _same(again, alone), (again, alone)
+    steps = engine.last_timing["steps"]
+    assert len(t["time"]) == len(t["phase"]) == len(t["object"]) == steps and t["time"][-1] == pytest.approx(
+        steps * c_engine.settings(params)["dt"])
+    assert t["links"].shape == (steps, 3, 7) and t["link_names"] == ["palm", "left_finger", "right_finger"]
+    assert np.allclose(np.linalg.norm(t["object"][:, 3:], axis=1), 1.0)
+
+
+def test_what_mjx_cannot_run_is_a_clear_error(params, panda):
+    """The model with MuJoCo's contact sensors (which MJX's JAX implementation lacks), an impl
+    that is not installed and a device JAX does not have: each a ValueError naming the engine."""
+    import mujoco
+
+    m = mujoco.MjModel.from_xml_string(c_engine.model_xml(box_model(), panda, params, sensors=True))
+    with pytest.raises(ValueError, match="engine mjx: MJX .*cannot step this model: .*[Cc]ontact sensor"):
+        engine._put_model(m, "jax", None)
+    with pytest.raises(ValueError, match="engine mjx: evaluate.mjx.impl 'mpi'"):
+        engine._impl("mpi")
+    from mujoco.mjx import warp
+
+    if not warp.WARP_INSTALLED:
+        with pytest.raises(ValueError, match="engine mjx: evaluate.mjx.impl 'warp' needs warp-lang"):
+            engine._impl("warp")
+    with pytest.raises(ValueError, match="engine mjx: evaluate.mjx.device 'tpu:3'"):
+        engine._device("tpu:3")
