@@ -83,7 +83,7 @@ import numpy as np
 
 from ...grippers import Gripper
 from ..protocol import BatchRun, Check, ObjectModel, Outcome
-from .mujoco import _poses, model_xml, settings, setup
+from .mujoco import _poses, settings, setup
 
 #: the last simulate_batch call's times (s): compile_s (compiling, 0 when cached), run_s (the
 #: rest: setup, stepping and the protocol), n (worlds), steps (the steps run per world)
@@ -161,16 +161,7 @@ def _per_world(st) -> dict[str, np.ndarray]:
 
 def _setup(obj, gripper, poses, widths, params, trials):
     """``mujoco.setup`` without sensors (MJX rejects the contact sensors)."""
-    import mujoco
-
-    try:
-        return setup(obj, gripper, poses, widths, params, trials, sensors=False)
-    except KeyError:
-        # a Layout that indexes the sensors it expects: lay the worlds out on the model with
-        # sensors, then compile it without them (sensors come last and move no other index)
-        st = setup(obj, gripper, poses, widths, params, trials, sensors=True)
-        st.model = mujoco.MjModel.from_xml_string(model_xml(obj, gripper, params, sensors=False))
-        return st
+    return setup(obj, gripper, poses, widths, params, trials, sensors=False)
 
 
 def _put_model(m, impl: str, device):

@@ -198,7 +198,7 @@ class Layout:
             s += int(m.sensor_dim[i])
         order = ["left", "right", "deepest", "palm_pos", "palm_quat", "obj_pos", "obj_quat", "com", "com_vel",
                  "obj_angvel", "q0", "q1", "qd0", "qd1"]
-        self.sens = {k: self.sensor[i] for i, k in enumerate(order)}
+        self.sens = {k: self.sensor[i] for i, k in enumerate(order) if i in self.sensor}  # none without sensors
 
 
 def _poses(pos: np.ndarray, quat_wxyz: np.ndarray) -> np.ndarray:
