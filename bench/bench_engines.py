@@ -207,7 +207,7 @@ def acronym(specs) -> dict:
     for e, name in runs.items():
         r = json.loads((OUT / f"{name}.json").read_text())
         out["per_engine"][e] = {k: {"auroc_p": v.get("auroc_p"), "robust_success": v.get("robust_success"),
-                                    "grasps": v.get("grasps")} for k, v in r.get("aucs", {}).items()}
+                                    "grasps": v.get("grasps")} for k, v in r.get("auroc_against_flex", {}).items()}
     names = list(runs)
     for i, a in enumerate(names):
         for b in names[i + 1:]:
@@ -224,7 +224,7 @@ def acronym(specs) -> dict:
 
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
-    ap.add_argument("--results", default=str(REPO / "results"))
+    ap.add_argument("--results", default=str(REPO / "results"), help="a finished SAPIEN run's results/ ('' for none)")
     ap.add_argument("--objects", nargs="+", default=None)
     ap.add_argument("--max-grasps", type=int, default=None, help="per object and gripper (default: all evaluated)")
     ap.add_argument("--mjx-objects", nargs="*", default=[])
@@ -237,11 +237,11 @@ def main() -> None:
     args = ap.parse_args()
     payload = {}
     results = Path(args.results)
-    if (results / "grasps").exists():
+    if args.results and (results / "grasps").exists():
         d = default_objects(results, args.objects, args.max_grasps, args.mjx_objects, args.mjx_grasps,
                             json.loads(args.mujoco) if args.mujoco else None)
         payload["default_objects"] = d
-        print(table(d["rows"], ["gripper", "object", "parts", "trials", "sapien_trial_success", "mujoco_trial_success",
+        print(table(d["rows"] or [{}], ["gripper", "object", "parts", "trials", "sapien_trial_success", "mujoco_trial_success",
                                 "trial_agreement", "robust_agreement", "mean_p_sapien", "mean_p_mujoco",
                                 "reference_agreement", "trials_per_cpu_s", "model_s"]))
         print("default objects, all:", json.dumps(d["summary"]))
