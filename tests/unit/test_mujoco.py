@@ -121,3 +121,14 @@ def test_pads_do_not_sink_into_a_light_part(grip, params, request):
     (o,) = run(box_model((0.01, 0.03, 0.04), 0.0157), g, [face_grasp(g, 0.01)], [0.01], params)
     assert o.success, o
     assert 0.5 * (0.01 - o.closed_width) < params["penetration_tolerance"], o.closed_width
+
+
+def test_a_part_mujoco_cannot_take_is_a_clear_error(panda, params):
+    """A convex part MuJoCo cannot compile (coplanar points) raises EngineModelError with
+    MuJoCo's reason, which the evaluate stage turns into a rejection of that object."""
+    from graspfactory.physics.engines import EngineModelError
+    from graspfactory.physics.protocol import ObjectModel
+
+    flat = np.array([[0, 0, 0], [0.01, 0, 0], [0, 0.01, 0], [0.01, 0.01, 0]], dtype=np.float64)
+    with pytest.raises(EngineModelError, match="coplanar"):
+        run(ObjectModel([flat], 0.1, 1e-6, np.zeros(3)), panda, [face_grasp(panda, 0.02)], [0.02], params)

@@ -11,11 +11,12 @@ import multiprocessing as mp
 import numpy as np
 
 from .. import seeds
+from ..errors import Rejection
 from ..grippers import Gripper, load_gripper
 from ..stage import read_mesh, run_stage
 from ..store import Array, partial_path, read_arrays, read_meta
 from .decompose import decompose, hull_arrays, read_hulls
-from .engines import engine, engine_info
+from .engines import EngineModelError, engine, engine_info
 from .engines.sapien import simulate
 from .labels import FAILURES
 from .protocol import ObjectModel, Outcome, object_mass, per_gripper, phase_names
@@ -229,8 +230,11 @@ def run_evaluate(clusters: str, grasps: str, convex: str, mesh_store: str, gripp
         chosen = reps[choose(len(reps), k, seeds.rng_for(config_seed, object_id, "evaluate", gripper.name))]
         obj = object_model(convex, mesh_store, params)
         poses, widths = g["object_from_gripper"][chosen], g["width"][chosen]
-        labels = evaluate_robust(obj, gripper, poses, widths, params,
-                                 trials_for(params, config_seed, object_id, gripper.name, chosen), workers)
+        try:
+            labels = evaluate_robust(obj, gripper, poses, widths, params,
+                                     trials_for(params, config_seed, object_id, gripper.name, chosen), workers)
+        except EngineModelError as e:
+            raise Rejection(object_id, "evaluate", f"engine {engine_name(params)}: {e}") from e
         arrays = robust_arrays(labels, params, protocol)
         arrays["grasp_index"] = Array(chosen.astype(np.int64), ("grasp",), None,
                                       {"description": "index into collision_free.zarr"})

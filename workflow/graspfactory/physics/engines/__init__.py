@@ -18,6 +18,11 @@ import importlib
 ENGINES = ("sapien", "mujoco", "mjx")
 
 
+class EngineModelError(ValueError):
+    """The engine cannot build or step this object's model (a convex part MuJoCo cannot take, a
+    feature MJX lacks): the evaluate stage rejects the object with the reason."""
+
+
 def engine(name: str):
     """The engine module ``name`` (imported on first use: each engine's package is optional)."""
     if name not in ENGINES:

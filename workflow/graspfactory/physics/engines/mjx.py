@@ -83,6 +83,7 @@ import numpy as np
 
 from ...grippers import Gripper
 from ..protocol import BatchRun, Check, ObjectModel, Outcome
+from . import EngineModelError
 from .mujoco import _poses, settings, setup
 
 #: the last simulate_batch call's times (s): compile_s (compiling, 0 when cached), run_s (the
@@ -170,7 +171,7 @@ def _put_model(m, impl: str, device):
     try:
         return mjx.put_model(m, device=device, impl=impl)
     except NotImplementedError as e:
-        raise ValueError(f"engine mjx: MJX ({impl}) cannot step this model: {e}") from e
+        raise EngineModelError(f"engine mjx: MJX ({impl}) cannot step this model: {e}") from e
 
 
 class _Static:

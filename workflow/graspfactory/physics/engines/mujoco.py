@@ -42,6 +42,7 @@ from ...grippers import Gripper
 from ..protocol import (VIRTUAL, BatchRun, Check, ObjectModel, Outcome, bar_radius, finger_boxes, finger_force_limit,
                         open_width, world_from_gripper_start)
 from ..robust import NOMINAL, apply
+from . import EngineModelError
 
 #: evaluate.mujoco's settings where the params hold none (sources in the config schema, which
 #: gives the same defaults)
@@ -263,7 +264,10 @@ def setup(obj: ObjectModel, gripper: Gripper, poses: np.ndarray, widths: np.ndar
 
     n = len(poses)
     trials = trials if trials is not None else [NOMINAL] * n
-    m = mujoco.MjModel.from_xml_string(model_xml(obj, gripper, params, sensors))
+    try:
+        m = mujoco.MjModel.from_xml_string(model_xml(obj, gripper, params, sensors))
+    except ValueError as e:
+        raise EngineModelError(f"MuJoCo cannot compile the model: {' '.join(str(e).split())}") from e
     lay = Layout(m, gripper)
     worlds = [World(obj, gripper, poses[i], float(widths[i]), params, trials[i]) for i in range(n)]
     qpos = np.tile(m.qpos0, (n, 1))
