@@ -99,14 +99,14 @@ def _load(path: Path):
     return obj, gripper, z["poses"], z["widths"], trials, json.loads(str(z["params"])), z
 
 
-def run(sizes: list[int], json_path: Path | None) -> None:
+def run(sizes: list[int], json_path: Path | None, only: list[str] | None = None) -> None:
     import jax
 
     from graspfactory.physics.engines import mjx
     from graspfactory.physics.labels import FAILURES
     from graspfactory.physics.stages import protocol_for
 
-    files = sorted(GPU_DIR.glob("*.npz"))
+    files = [f for f in sorted(GPU_DIR.glob("*.npz")) if not only or f.stem in only]
     if not files:
         raise SystemExit(f"no prepared batches in {GPU_DIR}: run with --prepare first")
     devices = [str(d) for d in jax.devices()]
@@ -135,11 +135,12 @@ def run(sizes: list[int], json_path: Path | None) -> None:
             rows.append({"batch": f.stem, "parts": len(obj.hulls), "worlds": n, "first_call_s": round(t_first, 2),
                          "compile_s": round(t_first - t_run, 2), "run_s": round(t_run, 2),
                          "trials_per_s": round(n / t_run, 1),
-                         "steps_per_s": round(timing.get("steps", 0) / t_run, 1) if timing.get("steps") else None,
+                         # world-steps: the chunked steps run times the worlds stepped
+                         "world_steps_per_s": round(timing["steps"] * n / t_run, 1) if timing.get("steps") else None,
                          "agreement_mujoco": round(float(same), 4), "labels_repeat": repeat,
                          "timing_first": timing_first, "timing": timing})
             print(json.dumps(rows[-1]), flush=True)
-    print(table(rows, ["batch", "parts", "worlds", "compile_s", "run_s", "trials_per_s", "steps_per_s",
+    print(table(rows, ["batch", "parts", "worlds", "compile_s", "run_s", "trials_per_s", "world_steps_per_s",
                        "agreement_mujoco", "labels_repeat"]))
     payload = {"devices": devices, "jax": jax.__version__, "python": platform.python_version(), "rows": rows}
     path = json_path or OUT / "mjx_gpu.json"
@@ -156,11 +157,12 @@ def main() -> None:
     ap.add_argument("--grippers", nargs="+", default=["franka_panda"])
     ap.add_argument("--sizes", nargs="+", type=int, default=[512, 2048, 8192])
     ap.add_argument("--json", default=None)
+    ap.add_argument("--batches", nargs="*", default=None, help="only these prepared batches (GRIPPER_OBJECT)")
     args = ap.parse_args()
     if args.prepare:
         prepare(Path(args.results), args.objects, args.grippers)
     else:
-        run(args.sizes, Path(args.json) if args.json else None)
+        run(args.sizes, Path(args.json) if args.json else None, args.batches)
 
 
 if __name__ == "__main__":
