@@ -486,8 +486,9 @@ properties:
               for 5 g, 0.9 / 2.6 mm for 50 g; at 0.95, 0.99: 0.8 / 1.8 mm for 14 g; at 0.97, 0.995:
               0.64 / 0.89 mm for 15.7 g (1.14 mm on the 2F-85 for 11 g); at 0.99, 0.999: 0.43 / 0.63 mm
               for 14 g. The least stiff of these that meets the target is taken: the stiffest one made
-              the labels depend more on the step (agreement with the half-step reference fell to
-              96.7% on 4 of 5 Panda objects, against 98.3-100% at 0.95, 0.99). Lighter parts need a
+              the labels depend more on the step (the Panda's nominal labels on five objects agreed
+              with the half-step reference on 97.0% at 0.99, 0.999, against 99.0% at 0.95, 0.99;
+              99.4% over all objects and both grippers at the chosen setting). Lighter parts need a
               stiffer setting (or a smaller step)
           multiccd: {type: boolean, default: true, description: "Numerical: several contact points per convex pair (MuJoCo 4's default). Without it a flat pad on a flat face touches at one point, which resists no torque: measured, the trials then agreed with SAPIEN's on 37% of 60 bearing trials, against 98% with it"}
           hand_armature: {type: number, minimum: 0, default: 2.0, description: "Numerical, stated reason: reflected inertia (kg; kg m^2 for the turns) on each virtual hand joint. MuJoCo integrates a position actuator's stiffness explicitly (implicitfast is implicit in velocity only), which is stable while hand_stiffness x dt^2 / inertia < 4: the palm's own 0.01 kg m^2 about the pivot gives about 170, and the hand shook its parts loose in every turn. At 2, 0.87: stable; the hand still trails its targets by hand_damping / hand_stiffness (20 ms), as in SAPIEN, whose drives are implicit"}
