@@ -9,5 +9,5 @@ cluster:
 evaluate:
   max_grasps: {franka_panda: 2000, robotiq_2f85: 5000}
   robust: {trials: 5}     # K, as config.yaml: 5 simulations per grasp (README: what the paper's counts cost)
-  # engine: mujoco        # 3.5x SAPIEN's trials per core here (README: Engines; per-engine projection
+  # engine: mujoco        # 2.2x SAPIEN's trials per CPU second over whole jobs here (README: Engines; per-engine projection
   #                       # in "Throughput and the paper's scale"); mjx where the nodes have GPUs
