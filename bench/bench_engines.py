@@ -81,7 +81,7 @@ def default_objects(results: Path, objects, max_grasps: int | None, mjx_objects,
     mj = engine("mujoco")
     rows, mjx_rows = [], []
     totals = {"trials": 0, "cpu_s": 0.0, "steps": 0, "trial_agree": 0, "robust_agree": 0, "grasps": 0,
-              "nominal": 0, "ref_agree": 0}
+              "ref_agree": 0}
     p_sapien, p_mujoco = [], []
     for gname in GRIPPERS:
         gripper = load_gripper(REPO / "data" / "grippers" / gname)
@@ -139,7 +139,6 @@ def default_objects(results: Path, objects, max_grasps: int | None, mjx_objects,
             totals["trial_agree"] += int((ts == sa).sum())
             totals["robust_agree"] += int((robust == a["success"][:n]).sum())
             totals["grasps"] += n
-            totals["nominal"] += n
             totals["ref_agree"] += int((ref_ok == ts[:, 0]).sum())
             if oid in (mjx_objects or []):
                 mjx_rows.append(mjx_against_mujoco(obj, gripper, poses, widths, trials, params, protocol,
@@ -147,7 +146,7 @@ def default_objects(results: Path, objects, max_grasps: int | None, mjx_objects,
     summary = {"trials": totals["trials"], "grasps": totals["grasps"],
                "trial_agreement": totals["trial_agree"] / max(totals["trials"], 1),
                "robust_agreement": totals["robust_agree"] / max(totals["grasps"], 1),
-               "reference_agreement": totals["ref_agree"] / max(totals["nominal"], 1),
+               "reference_agreement": totals["ref_agree"] / max(totals["grasps"], 1),  # one nominal trial per grasp
                "trials_per_cpu_s": totals["trials"] / max(totals["cpu_s"], 1e-9),
                "steps_per_cpu_s": totals["steps"] / max(totals["cpu_s"], 1e-9),
                "p_correlation": _corr(p_sapien, p_mujoco)}

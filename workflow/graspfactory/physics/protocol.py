@@ -391,6 +391,13 @@ class BatchRun:
     def n_total(self) -> np.ndarray:
         return self.n_close + self.n_settle + len(self.moves)
 
+    def _phases(self, ids: np.ndarray, steps: np.ndarray) -> np.ndarray:
+        """:meth:`phase_at` for the worlds ``ids`` at ``steps``, (n, len(steps))."""
+        close = self.n_close[ids][:, None]
+        i = steps[None, :] - close - self.n_settle
+        moving = self.move_phase[np.clip(i, 0, len(self.moves) - 1)]
+        return np.where(steps[None, :] < close, 0, np.where(i < 0, 1, moving))
+
     def phase_at(self, w: int, step: int) -> int:
         if step < self.n_close[w]:
             return 0
@@ -428,14 +435,16 @@ class BatchRun:
         """Every step of the chunk just run (n, every): instability bounds and motion integrals."""
         steps = self.step + np.arange(self.every)
         dt = self.dt
+        phases = self._phases(ids, steps)
+        bad = ~finite | ~(speed <= self.params["max_speed"])
+        ends = np.where(bad.any(axis=1), np.argmax(bad, axis=1), self.every)
         for r, w in enumerate(ids):
             w = int(w)
             if not self.running[w]:
                 continue
-            bad = ~finite[r] | ~(speed[r] <= self.params["max_speed"])
-            end = int(np.argmax(bad)) if bad.any() else self.every
+            end = int(ends[r])
             o = self.out[w]
-            ph = np.array([self.phase_at(w, int(s)) for s in steps[:end]], dtype=np.int64)
+            ph = phases[r, :end]
             sp, sn = speed[r, :end], spin[r, :end]
             o.motion_closing_linear += float(np.sum(sp[ph == 0])) * dt
             o.motion_closing_angular += float(np.sum(sn[ph == 0])) * dt

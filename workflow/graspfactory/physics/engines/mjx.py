@@ -136,20 +136,9 @@ def _impl(name: str) -> str:
 def _per_world(st) -> dict[str, np.ndarray]:
     """The per-world model fields, (n, ...), as the ``mujoco`` engine's batch has them after
     ``set_const`` (the fields it sets and the constants MuJoCo derives from them)."""
-    from mujoco.batch import MODEL_FIELDS, Batch
+    from mujoco.batch import MODEL_FIELDS
 
-    m, lay, n = st.model, st.layout, st.n
-    batch = Batch(m, n, nthread=1)
-    batch.expand("body_pos")[:, lay.palm_body] = st.palm_pos
-    mass, inertia = batch.expand("body_mass"), batch.expand("body_inertia")
-    mass[:, lay.obj_body] = m.body_mass[lay.obj_body] * st.mass_scale
-    inertia[:, lay.obj_body] = m.body_inertia[lay.obj_body] * st.mass_scale[:, None]
-    batch.expand("geom_friction")[:] = st.geom_friction()
-    forcerange = batch.expand("actuator_forcerange")
-    for a in lay.finger_act:
-        forcerange[:, a] = np.stack([-st.limit, st.limit], axis=1)
-    batch.expand("body_gravcomp")[:, lay.obj_body] = 1.0
-    batch.set_const()
+    batch = st.batch()
     out = {}
     for f in MODEL_FIELDS:
         v = batch.expanded(f)

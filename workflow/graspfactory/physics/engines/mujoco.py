@@ -33,6 +33,7 @@ check stride); what it reports at each check is MuJoCo's contact sensors' (:func
 
 from __future__ import annotations
 
+import time
 from dataclasses import dataclass
 
 import numpy as np
@@ -244,6 +245,26 @@ class Setup:
     def n(self) -> int:
         return len(self.qpos)
 
+    def batch(self, nthread: int = 1):
+        """A ``mujoco.batch.Batch`` of these worlds with their per-world model fields set (the
+        object's gravity compensated, as while the hand closes) and MuJoCo's derived constants
+        recomputed (``set_const``)."""
+        from mujoco.batch import Batch
+
+        m, lay = self.model, self.layout
+        batch = Batch(m, self.n, nthread=nthread)
+        batch.expand("body_pos")[:, lay.palm_body] = self.palm_pos
+        mass, inertia = batch.expand("body_mass"), batch.expand("body_inertia")
+        mass[:, lay.obj_body] = m.body_mass[lay.obj_body] * self.mass_scale
+        inertia[:, lay.obj_body] = m.body_inertia[lay.obj_body] * self.mass_scale[:, None]
+        batch.expand("geom_friction")[:] = self.geom_friction()
+        forcerange = batch.expand("actuator_forcerange")
+        for a in lay.finger_act:
+            forcerange[:, a] = np.stack([-self.limit, self.limit], axis=1)
+        batch.expand("body_gravcomp")[:, lay.obj_body] = 1.0
+        batch.set_const()
+        return batch
+
     def geom_friction(self) -> np.ndarray:
         """(n, ngeom, 3): every geom's friction per world (the trial scales the Coulomb
         coefficient; the torsional one, (2/3) mu a, scales with it)."""
@@ -316,13 +337,11 @@ def simulate_batch(obj: ObjectModel, gripper: Gripper, poses: np.ndarray, widths
     also returns each world's states (for recordings)."""
     import mujoco
 
-    from mujoco.batch import Batch, SimulationError
+    from mujoco.batch import SimulationError
 
     n = len(poses)
     if n == 0:
         return []
-    import time
-
     mj = settings(params)
     dt, every = float(mj["dt"]), int(mj["check_every"])
     t0 = time.perf_counter()
@@ -330,18 +349,8 @@ def simulate_batch(obj: ObjectModel, gripper: Gripper, poses: np.ndarray, widths
     m, lay = st.model, st.layout
     t1 = time.perf_counter()
     steps = 0
-    batch = Batch(m, n, nthread=max(1, int(workers)))
-    batch.expand("body_pos")[:, lay.palm_body] = st.palm_pos
-    mass, inertia = batch.expand("body_mass"), batch.expand("body_inertia")
-    mass[:, lay.obj_body] = m.body_mass[lay.obj_body] * st.mass_scale
-    inertia[:, lay.obj_body] = m.body_inertia[lay.obj_body] * st.mass_scale[:, None]
-    batch.expand("geom_friction")[:] = st.geom_friction()
-    forcerange = batch.expand("actuator_forcerange")
-    for a in lay.finger_act:
-        forcerange[:, a] = np.stack([-st.limit, st.limit], axis=1)
+    batch = st.batch(max(1, int(workers)))
     gravcomp = batch.expand("body_gravcomp")
-    gravcomp[:, lay.obj_body] = 1.0
-    batch.set_const()
     batch.bind("qpos")[:] = st.qpos
     batch.bind("qvel")[:] = 0.0
     ctrl = batch.bind("ctrl")
