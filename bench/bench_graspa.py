@@ -100,11 +100,11 @@ def overlap_mm(mesh, poses: np.ndarray, gripper, width: float, per_axis: int = 6
     part where it is deepest."""
     import point_cloud_utils as pcu
 
-    centres, sizes = gripper.collision_box_arrays(np.array([width]))
+    centres, sizes, axes = gripper.collision_box_arrays(np.array([width]))
     names = gripper.part_names()
     u = (np.arange(per_axis) + 0.5) / per_axis - 0.5
     grid = np.stack(np.meshgrid(u, u, u, indexing="ij"), -1).reshape(-1, 3)
-    parts = [(names[j], centres[0, j] + grid * sizes[0, j]) for j in range(len(names)) if np.all(sizes[0, j] > 0)]
+    parts = [(names[j], centres[0, j] + (grid * sizes[0, j]) @ axes[0, j].T) for j in range(len(names)) if np.all(sizes[0, j] > 0)]
     local = np.concatenate([p for _, p in parts])
     owner = np.repeat(np.arange(len(parts)), len(grid))
     v, f = np.asarray(mesh.vertices, dtype=np.float64), np.asarray(mesh.faces, dtype=np.int32)

@@ -10,7 +10,9 @@ def gripper_mesh(gripper, width, clearance):
     """The gripper's boxes as one trimesh, for an independent check."""
     parts = []
     for b in gripper.collision_boxes(width, clearance):
-        parts.append(trimesh.creation.box(b.size, trimesh.transformations.translation_matrix(b.center)))
+        T = np.eye(4)
+        T[:3, :3], T[:3, 3] = b.rotation, b.center
+        parts.append(trimesh.creation.box(b.size, T))
     return trimesh.util.concatenate(parts)
 
 
@@ -70,3 +72,18 @@ def test_box_fully_inside_counts_as_collision(panda):
 def test_empty_input(panda):
     hits, names = collide(trimesh.creation.box(), panda, np.zeros((0, 4, 4)), np.zeros(0), 0.005)
     assert hits.shape == (0,) and names
+
+
+def test_a_crank_in_the_way_of_the_closing_fingers_is_a_collision(robotiq, config):
+    """The 2F-85's inner knuckles turn inward as the fingers close: a box whose lower edge lies in
+    their path is clear of the hand as it starts (open to the width plus the clearance) but not
+    at the grasp width, so collide drops the grasp by its ``..._closed`` parts."""
+    box = trimesh.creation.box((0.05, 0.03, 0.04))
+    widths = np.full(2, 0.05)
+    poses = np.tile(np.eye(4), (2, 1, 1))
+    for k, dz in enumerate((0.0, 0.01)):  # TCP at the box centre, then 10 mm deeper
+        poses[k, :3, 3] = [0.0, 0.0, dz - float(robotiq.tcp_z(0.05))]
+    hits, names = collide(box, robotiq, poses, widths, config["collide"]["clearance"])
+    assert hits[0] == 0
+    hit = {n for j, n in enumerate(names) if hits[1] >> j & 1}
+    assert hit and all(n.endswith("_closed") and "knuckle" in n for n in hit), hit

@@ -42,7 +42,7 @@ def test_robotiq_four_bar(robotiq):
     w_top = float(robotiq.width_at(q_top))
     z = robotiq.tcp_z(w[w > w_top])
     assert np.all(np.diff(z) < 0)
-    assert float(robotiq.tcp_z(w_top)) == pytest.approx(0.130 - 0.043 + 0.05712, abs=1e-4)
+    assert float(robotiq.tcp_z(w_top)) == pytest.approx(k["tcp_z_open"] - 0.043 + 0.05712, abs=1e-4)
     # the pad stays parallel: every pad box is axis-aligned in the gripper frame by construction,
     # and its inner face is at w/2 whatever the depth
     b = {x.name: x for x in robotiq.collision_boxes(0.04)}
@@ -72,3 +72,63 @@ def test_bad_spec_is_refused(tmp_path):
     (d / "gripper.yaml").write_text("name: bad\nmax_width: -1\n")
     with pytest.raises(ValueError, match="invalid gripper"):
         load_gripper(d)
+
+
+def test_robotiq_links_are_the_real_linkage(robotiq):
+    """The 2F-85's boxes, fitted to its real link meshes, keep the parallelogram: each crank's
+    joint and length give the pad's arc, and the inner knuckle reaches inside the opening just
+    below the pads when the hand is wide open (as the meshes do: 9.5 mm at z 95), not when closed."""
+    k = robotiq.spec["kinematics"]
+    r = 0.5 * np.hypot(k["gap_cos"], k["gap_sin"])
+    cranks = {name: joint for name, joint, _ in robotiq.linkage(1.0)}
+    assert set(cranks) == {"outer_knuckle", "inner_knuckle"}
+    # the outer knuckle's joint plus the crank (gap_cos/2, gap_sin/2) is the inner finger's joint
+    # 25.195 mm outward of and 32.42 mm below the pad's inner face centre (Robotiq's fingertip box)
+    a = cranks["outer_knuckle"]
+    pad_open = np.array([0.5 * float(robotiq.width_at(0.0)), 0.0, k["tcp_z_open"]])
+    assert a + [0.5 * k["gap_cos"], 0, 0.5 * k["gap_sin"]] - pad_open == pytest.approx([0.025195, 0, -0.03242], abs=2e-5)
+    assert r == pytest.approx(0.05712, abs=1e-4)
+
+    def inward_edge(width, z):
+        """The innermost x of the right finger's boxes (but the pad) in a 1 mm slab at depth z,
+        less the pad face's x."""
+        c, s, R = robotiq.collision_box_arrays(np.array([width]))
+        u = np.linspace(-0.5, 0.5, 21)
+        grid = np.stack(np.meshgrid(u, u, u, indexing="ij"), -1).reshape(-1, 3)
+        pts = np.concatenate([p for j, n in enumerate(robotiq.part_names()) if n.startswith("right") and n != "right_pad"
+                              for p in [c[0, j] + (grid * s[0, j]) @ R[0, j].T]])
+        pts = pts[np.abs(pts[:, 2] - z) < 5e-4]
+        assert len(pts)
+        return float(pts[:, 0].min()) - width / 2
+
+    assert inward_edge(robotiq.max_width, 0.095) == pytest.approx(-0.0095, abs=1e-3)
+    assert inward_edge(robotiq.max_width, 0.110) > 0
+    assert inward_edge(0.0, 0.095) > 0
+
+
+def test_a_spec_needs_finger_or_links(tmp_path):
+    d = tmp_path / "nofinger"
+    d.mkdir()
+    spec = yaml.safe_load((GRIPPERS / "franka_panda" / "gripper.yaml").read_text())
+    spec["name"] = "nofinger"
+    del spec["finger"]
+    (d / "gripper.yaml").write_text(yaml.safe_dump(spec))
+    with pytest.raises(ValueError, match="needs `finger`"):
+        load_gripper(d)
+
+
+def box_corners(center, size, rotation) -> np.ndarray:
+    """A box's 8 corners, in a fixed order whatever its axes' order and signs."""
+    signs = np.array([[a, b, c] for a in (-1, 1) for b in (-1, 1) for c in (-1, 1)], dtype=np.float64)
+    p = np.asarray(center) + (signs * np.asarray(size) / 2) @ np.asarray(rotation).T
+    return p[np.lexsort(np.round(p, 6).T[::-1])]
+
+
+def collide_corners(gripper, width) -> np.ndarray:
+    """Every collision box of ``collide`` at an opening (no clearance), as corners, sorted; the
+    cranks as the hand starts (not their ``_closed`` copies at the grasp width)."""
+    c, s, R = gripper.collision_box_arrays(np.array([width]))
+    names = gripper.part_names()
+    boxes = [box_corners(c[0, j], s[0, j], R[0, j]) for j in range(c.shape[1])
+             if np.all(s[0, j] > 0) and not names[j].endswith("_closed")]
+    return np.stack(sorted(boxes, key=lambda b: tuple(np.round(b.mean(axis=0), 6))))

@@ -242,7 +242,10 @@ def test_labels_do_not_depend_on_workers(robotiq, params):
     one = evaluate_grasps(obj, robotiq, poses, widths, params, workers=1)
     two = evaluate_grasps(obj, robotiq, poses, widths, params, workers=2)
     np.testing.assert_equal([outcome_dict(o) for o in one], [outcome_dict(o) for o in two])  # NaN == NaN
-    assert [o.success for o in one] == [True, True, True, False]
+    # the third grasp, 10 mm deeper, has the box's lower edge in the inner knuckles' way as they
+    # turn in while the hand closes (collide drops it), so its pads never reach the box
+    assert [o.success for o in one] == [True, True, False, False]
+    assert one[2].failure == "no_contact" and one[2].closed_width > 0.051
 
 
 def test_unknown_gripper_protocol_is_a_clear_error(panda, params):
@@ -373,3 +376,24 @@ def test_contact_manifolds_per_gripper(params, panda, robotiq):
         configure(params, on)
         assert px.get_scene_config().enable_pcm is on
 
+
+
+@pytest.mark.parametrize("grip", ["panda", "robotiq"])
+def test_the_hand_is_the_collide_stage_s_boxes(grip, params, request):
+    """SAPIEN's hand, built open to a width, has the boxes ``collide`` checked at that width: the
+    palm, the pads and what moves with them, and the 2F-85's real cranks turned to the driver angle."""
+    from test_grippers import box_corners, collide_corners
+
+    from graspfactory.physics.engines import sapien as engine
+
+    g = request.getfixturevalue(grip)
+    for width in (0.01, 0.045, g.max_width):
+        scene = engine.new_scene(params, engine.pcm_for(params, g.name))
+        hand = engine.build_hand(scene, g, np.eye(4), width, params)
+        boxes = []
+        for lk in hand.links.values():
+            for sh in lk.get_collision_shapes():
+                T = engine.to_matrix(lk.entity_pose * sh.local_pose)
+                boxes.append(box_corners(T[:3, 3], 2 * np.asarray(sh.half_size, dtype=np.float64), T[:3, :3]))
+        boxes = np.stack(sorted(boxes, key=lambda b: tuple(np.round(b.mean(axis=0), 6))))
+        np.testing.assert_allclose(boxes, collide_corners(g, width), atol=2e-6)

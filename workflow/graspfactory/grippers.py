@@ -9,21 +9,35 @@ centre point (TCP) is the centre between the pads; its depth ``tcp_z(width)`` is
 from __future__ import annotations
 
 import os
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from pathlib import Path
 
 import numpy as np
 import yaml
 
 
+def _turn_y(angle: float) -> np.ndarray:
+    """Rotation by ``angle`` (rad) about +y."""
+    c, s = np.cos(angle), np.sin(angle)
+    return np.array([[c, 0.0, s], [0.0, 1.0, 0.0], [-s, 0.0, c]])
+
+
+def _turn_y_many(angles: np.ndarray) -> np.ndarray:
+    """(n, 3, 3) rotations about +y."""
+    a = np.asarray(angles, dtype=np.float64)
+    c, s, z, o = np.cos(a), np.sin(a), np.zeros_like(a), np.ones_like(a)
+    return np.stack([np.stack([c, z, s], -1), np.stack([z, o, z], -1), np.stack([-s, z, c], -1)], -2)
+
 
 @dataclass(frozen=True)
 class Box:
-    """An axis-aligned box in the gripper frame."""
+    """A box in the gripper frame: its centre, its size along its own axes, and those axes
+    (the columns of ``rotation``; the identity for an axis-aligned box)."""
 
     name: str
     center: np.ndarray  # (3,)
     size: np.ndarray  # (3,)
+    rotation: np.ndarray = field(default_factory=lambda: np.eye(3))  # (3, 3)
 
 
 @dataclass(frozen=True)
@@ -70,22 +84,85 @@ class Gripper:
         q = self.driver_angle(w)
         return k["tcp_z_open"] + 0.5 * k["gap_sin"] * (np.cos(q) - 1.0) + 0.5 * k["gap_cos"] * np.sin(q)
 
+    @property
+    def links(self) -> dict | None:
+        """The linkage's boxes fitted to the real link meshes (``links`` in the spec), or None."""
+        return self.spec.get("links")
+
+    def pad_link_boxes(self, sign: float) -> list[tuple[np.ndarray, np.ndarray]]:
+        """(centre, half size) of the boxes that move with a pad, in a frame at the pad's inner
+        face centre (gripper axes; ``sign`` -1 left, +1 right): the pad box, then either the
+        spec's ``links.pad`` boxes (fitted to the real finger) or the ``finger`` boxes (one behind
+        the pad down to ``base_z``, one below the pad set back by ``inset``)."""
+        s = self.spec
+        pad = s["pad"]
+        t = pad["thickness"]
+        boxes = [(np.array([sign * t / 2, 0.0, 0.0]), np.array([t, pad["width"], pad["length"]]) / 2)]
+        if self.links is not None:
+            for b in self.links["pad"]:
+                c = np.asarray(b["center"], dtype=np.float64)
+                boxes.append((np.array([sign * c[0], sign * c[1], c[2]]), np.asarray(b["size"], dtype=np.float64) / 2))
+            return boxes
+        fin, k = s["finger"], s["kinematics"]
+        tcp_z = k["tcp_z"] if k["type"] == "prismatic" else k["tcp_z_open"]
+        lo = fin["base_z"] - tcp_z
+        hi = 0.5 * pad["length"]
+        x0, x1 = t, t + fin["thickness"]
+        boxes.append((np.array([sign * (x0 + x1) / 2, 0.0, (lo + hi) / 2]), np.array([x1 - x0, fin["width"], hi - lo]) / 2))
+        below = -0.5 * pad["length"]
+        if fin.get("inset", 0.0) < t and below - lo > 0:
+            inset = fin.get("inset", 0.0)
+            boxes.append((np.array([sign * (inset + t) / 2, 0.0, (lo + below) / 2]),
+                          np.array([t - inset, fin["width"], below - lo]) / 2))
+        return boxes
+
+    def linkage(self, sign: float) -> list[tuple[str, np.ndarray, list[tuple[np.ndarray, np.ndarray, np.ndarray]]]]:
+        """The links that turn by the driver angle q about their own joints in the palm (the
+        spec's ``links.cranks``: a parallelogram's real cranks), for one side: (name, joint
+        position (3,) in the gripper frame, boxes (centre, half size, rotation) in the link frame
+        at q = 0, which has the gripper's axes). The left side is the right turned half a turn
+        about z. Empty without ``links``."""
+        if self.links is None:
+            return []
+        out = []
+        for lk in self.links.get("cranks", []):
+            px, pz = lk["pivot"]
+            boxes = []
+            for b in lk["boxes"]:
+                c = np.asarray(b["center"], dtype=np.float64)
+                boxes.append((np.array([sign * c[0], sign * c[1], c[2]]), np.asarray(b["size"], dtype=np.float64) / 2,
+                              _turn_y(sign * float(b.get("pitch", 0.0)))))
+            out.append((lk["name"], np.array([sign * px, 0.0, pz]), boxes))
+        return out
+
     def part_names(self) -> list[str]:
         """Names of the collision parts, in the order of :meth:`collision_box_arrays`."""
         names = [f"palm{i}" for i in range(len(self.spec["palm"]))]
-        for side in ("left", "right"):
-            names += [f"{side}_pad", f"{side}_finger", f"{side}_finger_lower"]
+        for side, sign in (("left", -1.0), ("right", 1.0)):
+            if self.links is None:
+                names += [f"{side}_pad", f"{side}_finger", f"{side}_finger_lower"]
+                continue
+            names += [f"{side}_pad"] + [f"{side}_finger{i}" for i in range(len(self.links["pad"]))]
+            for name, _, boxes in self.linkage(sign):
+                names += [f"{side}_{name}{i}" for i in range(len(boxes))]
+            for name, _, boxes in self.linkage(sign):
+                names += [f"{side}_{name}{i}_closed" for i in range(len(boxes))]
         return names
 
-    def collision_box_arrays(self, widths: np.ndarray, clearance: float = 0.0) -> tuple[np.ndarray, np.ndarray]:
-        """Centres and sizes of every collision part at each opening, vectorised.
+    def collision_box_arrays(self, widths: np.ndarray, clearance: float = 0.0
+                             ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """Centres, sizes and rotations of every collision part at each opening, vectorised.
 
-        Each finger is a pad box at the tip, a box behind the pad running down to where the finger
-        leaves the palm, and a box below the pad (set back by ``finger.inset``). The pads' depth
-        follows the width (``tcp_z``); the opening used is ``width + 2 clearance`` (at most
-        ``max_width``), so that pads that touch the object at the contacts, or are tilted against
-        the surface within the sampling cone, do not count as a collision. A part that does not
-        exist at some width (zero extent) has size 0 there.
+        Each finger is a pad box at the tip and the boxes that move with it
+        (:meth:`pad_link_boxes`); a linkage fitted to real link meshes adds the links that turn
+        about their joints by the driver angle (:meth:`linkage`), twice: at the opening the hand
+        starts at and at the grasp width (parts named ``..._closed``), since they turn inward as
+        the fingers close. The pads' depth follows the
+        width (``tcp_z``); the opening used is ``width + 2 clearance`` (at most ``max_width``),
+        so that pads that touch the object at the contacts, or are tilted against the surface
+        within the sampling cone, do not count as a collision; the turning links take the driver
+        angle of that opening. A part that does not exist at some width (zero extent) has size 0
+        there.
 
         Parameters
         ----------
@@ -93,39 +170,63 @@ class Gripper:
 
         Returns
         -------
-        centres : (n, p, 3) float64; sizes : (n, p, 3) float64, in the gripper frame, parts in
-        :meth:`part_names` order
+        centres : (n, p, 3) float64; sizes : (n, p, 3) float64; rotations : (n, p, 3, 3) float64
+        (each box's axes in the gripper frame), in the gripper frame, parts in :meth:`part_names`
+        order
         """
         s = self.spec
-        pad, fin = s["pad"], s["finger"]
         w = np.atleast_1d(np.asarray(widths, dtype=np.float64))
         n = len(w)
         # The gripper cannot open past max_width: near it, the clearance shrinks.
         half = np.minimum(0.5 * w + float(clearance), 0.5 * self.max_width)
         zc = self.tcp_z(np.minimum(w, self.max_width))
-        pad_t, pad_lo, pad_hi = pad["thickness"], zc - 0.5 * pad["length"], zc + 0.5 * pad["length"]
-        centres, sizes = [], []
+        centres, sizes, rots = [], [], []
+        eye = np.broadcast_to(np.eye(3), (n, 3, 3))
         for b in s["palm"]:
             centres.append(np.broadcast_to(np.array(b["center"], float), (n, 3)))
             sizes.append(np.broadcast_to(np.array(b["size"], float), (n, 3)))
-        zero = np.zeros(n)
-        for sign in (-1.0, 1.0):
-            parts = [  # (x0, x1, z0, z1, extent along y), x measured outward from the grasp centre
-                (half, half + pad_t, pad_lo, pad_hi, pad["width"]),
-                (half + pad_t, half + pad_t + fin["thickness"], np.full(n, fin["base_z"]), pad_hi, fin["width"]),
-                (half + fin["inset"], half + pad_t, np.full(n, fin["base_z"]), pad_lo, fin["width"]),
-            ]
-            for x0, x1, z0, z1, wy in parts:
-                dx, dz = np.maximum(x1 - x0, 0.0), np.maximum(z1 - z0, 0.0)
-                exists = (dx > 0) & (dz > 0)
-                centres.append(np.stack([sign * 0.5 * (x0 + x1), zero, 0.5 * (z0 + z1)], axis=1))
-                sizes.append(np.where(exists[:, None], np.stack([dx, np.full(n, wy), dz], axis=1), 0.0))
-        return np.stack(centres, axis=1), np.stack(sizes, axis=1)
+            rots.append(eye)
+        if self.links is None:
+            pad, fin = s["pad"], s["finger"]
+            pad_t, pad_lo, pad_hi = pad["thickness"], zc - 0.5 * pad["length"], zc + 0.5 * pad["length"]
+            zero = np.zeros(n)
+            for sign in (-1.0, 1.0):
+                parts = [  # (x0, x1, z0, z1, extent along y), x measured outward from the grasp centre
+                    (half, half + pad_t, pad_lo, pad_hi, pad["width"]),
+                    (half + pad_t, half + pad_t + fin["thickness"], np.full(n, fin["base_z"]), pad_hi, fin["width"]),
+                    (half + fin.get("inset", 0.0), half + pad_t, np.full(n, fin["base_z"]), pad_lo, fin["width"]),
+                ]
+                for x0, x1, z0, z1, wy in parts:
+                    dx, dz = np.maximum(x1 - x0, 0.0), np.maximum(z1 - z0, 0.0)
+                    exists = (dx > 0) & (dz > 0)
+                    centres.append(np.stack([sign * 0.5 * (x0 + x1), zero, 0.5 * (z0 + z1)], axis=1))
+                    sizes.append(np.where(exists[:, None], np.stack([dx, np.full(n, wy), dz], axis=1), 0.0))
+                    rots.append(eye)
+        else:
+            q = self.driver_angle(2.0 * half)
+            q_closed = self.driver_angle(np.minimum(w, self.max_width))
+            for sign in (-1.0, 1.0):
+                origin = np.stack([sign * half, np.zeros(n), zc], axis=1)
+                for c, h in self.pad_link_boxes(sign):
+                    centres.append(origin + c)
+                    sizes.append(np.broadcast_to(2 * h, (n, 3)))
+                    rots.append(eye)
+                # the cranks at the opening the hand starts at, then at the grasp width: they turn
+                # inward as the hand closes, and one that meets the part on the way stops the
+                # pads short of their contacts (they sweep between the two)
+                for angle in (q, q_closed):
+                    R = _turn_y_many(-sign * angle)  # the right driver turns about -y as q grows
+                    for _, pivot, boxes in self.linkage(sign):
+                        for c, h, Rb in boxes:
+                            centres.append(pivot + np.einsum("nij,j->ni", R, c))
+                            sizes.append(np.broadcast_to(2 * h, (n, 3)))
+                            rots.append(R @ Rb)
+        return np.stack(centres, axis=1), np.stack(sizes, axis=1), np.stack(rots, axis=1)
 
     def collision_boxes(self, width: float, clearance: float = 0.0) -> list[Box]:
         """The collision parts at one opening, as boxes (parts of zero extent left out)."""
-        c, z = self.collision_box_arrays(np.array([width]), clearance)
-        return [Box(name, c[0, j], z[0, j]) for j, name in enumerate(self.part_names()) if np.all(z[0, j] > 0)]
+        c, z, r = self.collision_box_arrays(np.array([width]), clearance)
+        return [Box(name, c[0, j], z[0, j], r[0, j]) for j, name in enumerate(self.part_names()) if np.all(z[0, j] > 0)]
 
 
 def load_gripper(folder: str | os.PathLike) -> Gripper:
@@ -138,6 +239,11 @@ def load_gripper(folder: str | os.PathLike) -> Gripper:
     from .config import GRIPPER_SCHEMA, validate  # here: the physics engines import this module without jsonschema
 
     validate(spec, GRIPPER_SCHEMA, f"gripper {path}")
+    if "links" not in spec and "finger" not in spec:
+        raise ValueError(f"gripper {path}: needs `finger` (its finger boxes) or `links` (boxes fitted to its links)")
+    if "links" in spec and spec["kinematics"]["type"] != "four_bar":
+        raise ValueError(f"gripper {path}: `links` describes a four-bar linkage; this gripper's kinematics are "
+                         f"{spec['kinematics']['type']}")
     if spec["name"] != path.parent.name:
         raise ValueError(f"gripper {path}: name {spec['name']!r} differs from its folder {path.parent.name!r}")
     return Gripper(spec["name"], spec, path.resolve())

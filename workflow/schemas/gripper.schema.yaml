@@ -6,7 +6,7 @@ description: >
   forces in N. The README beside each spec derives every number.
 type: object
 additionalProperties: false
-required: [name, max_width, pad, finger, palm, kinematics, mass, closing_force]
+required: [name, max_width, pad, palm, kinematics, mass, closing_force]
 properties:
   name: {type: string, pattern: "^[A-Za-z0-9_]+$"}
   description: {type: string, default: ""}
@@ -56,6 +56,48 @@ properties:
       properties:
         center: {type: array, items: {type: number}, minItems: 3, maxItems: 3}
         size: {type: array, items: {type: number, exclusiveMinimum: 0}, minItems: 3, maxItems: 3}
+  links:
+    type: object
+    additionalProperties: false
+    required: [pad]
+    description: >
+      A four-bar linkage's boxes fitted to its real link meshes, for the right finger (the left is
+      the right turned half a turn about z); with it, `finger` is not used. `pad`: the boxes that
+      move with the pad (the parallelogram's coupler), in a frame at the pad's inner face centre
+      with the gripper's axes (the pad box itself comes from `pad`). `cranks`: the links that turn
+      by the driver angle q about their own joints in the palm, at `pivot` (x, z) in the gripper
+      frame; their boxes are in the link's frame at q = 0 (the gripper's axes, origin at the
+      joint), each turned by `pitch` (rad) about +y.
+    properties:
+      pad:
+        type: array
+        items:
+          type: object
+          additionalProperties: false
+          required: [center, size]
+          properties:
+            center: {type: array, items: {type: number}, minItems: 3, maxItems: 3}
+            size: {type: array, items: {type: number, exclusiveMinimum: 0}, minItems: 3, maxItems: 3}
+      cranks:
+        type: array
+        items:
+          type: object
+          additionalProperties: false
+          required: [name, pivot, boxes]
+          properties:
+            name: {type: string, pattern: "^[a-z][a-z0-9_]*$"}
+            pivot: {type: array, items: {type: number}, minItems: 2, maxItems: 2}
+            boxes:
+              type: array
+              minItems: 1
+              items:
+                type: object
+                additionalProperties: false
+                required: [center, size]
+                properties:
+                  center: {type: array, items: {type: number}, minItems: 3, maxItems: 3}
+                  size: {type: array, items: {type: number, exclusiveMinimum: 0}, minItems: 3, maxItems: 3}
+                  pitch: {type: number, default: 0.0}
   kinematics:
     description: How the pad centre's depth z depends on the width.
     oneOf:

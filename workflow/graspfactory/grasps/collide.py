@@ -1,7 +1,7 @@
 """collide: drop candidates whose gripper touches the object (python-fcl).
 
 The object's BVH (an OBBRSS tree over the repaired mesh) is built once per object; each gripper
-part is an fcl box whose pose is set per grasp, the fingers opened to the grasp width plus
+part is an fcl box (turned with its link) whose pose is set per grasp, the fingers opened to the grasp width plus
 ``clearance`` per side. Two vectorised tests decide most parts before fcl is asked: a part whose
 box misses the object's bounding box is free, and a part whose bounding sphere (centre, half
 diagonal) does not reach the surface is free when its centre is outside the object and colliding
@@ -45,13 +45,18 @@ def collide(mesh: trimesh.Trimesh, gripper: Gripper, object_from_gripper: np.nda
     """
     n = len(widths)
     names = gripper.part_names()
-    centres, sizes = gripper.collision_box_arrays(widths, clearance)
+    if len(names) > 32:
+        raise ValueError(f"gripper {gripper.name}: {len(names)} collision parts, more than the 32 bits of the "
+                         f"collide stage's per-grasp mask")
+    centres, sizes, axes = gripper.collision_box_arrays(widths, clearance)
     if n == 0:
         return np.zeros(0, np.uint32), names
     rot = object_from_gripper[:, :3, :3]
-    # Box centres and world-axis half extents in the object frame, (n, p, 3).
+    # Each box's axes in the object frame, (n, p, 3, 3); its centre and its half extents along
+    # the object's axes, (n, p, 3).
+    box_rot = np.einsum("nij,npjk->npik", rot, axes)
     c_obj = np.einsum("nij,npj->npi", rot, centres) + object_from_gripper[:, None, :3, 3]
-    half_obj = np.einsum("nij,npj->npi", np.abs(rot), 0.5 * sizes)
+    half_obj = np.einsum("npij,npj->npi", np.abs(box_rot), 0.5 * sizes)
     lo, hi = mesh.bounds
     may_touch = np.all((c_obj + half_obj >= lo) & (c_obj - half_obj <= hi), axis=2)
     may_touch &= np.all(sizes > 0, axis=2)
@@ -73,15 +78,15 @@ def collide(mesh: trimesh.Trimesh, gripper: Gripper, object_from_gripper: np.nda
             may_touch[ii[clear], jj[clear]] = False
     obj = object_bvh(mesh)
     request = fcl.CollisionRequest(num_max_contacts=1, enable_contact=False)
-    # Parts of one size for every grasp (palm, pads; Panda fingers) share one fcl object; the
-    # four-bar's finger bodies change length with the width and get their own.
+    # Parts of one size for every grasp (palm, pads, fitted links) share one fcl object; a
+    # four-bar's finger boxes without fitted links change length with the width and get their own.
     fixed = {j: fcl.CollisionObject(fcl.Box(*sizes[0, j]), fcl.Transform())
              for j in range(len(names)) if np.all(sizes[:, j] == sizes[0, j]) and np.all(sizes[0, j] > 0)}
     for i, j in zip(*np.nonzero(may_touch)):
         part = fixed.get(j)
         if part is None:
             part = fcl.CollisionObject(fcl.Box(*sizes[i, j]), fcl.Transform())
-        part.setTransform(fcl.Transform(rot[i], c_obj[i, j]))
+        part.setTransform(fcl.Transform(box_rot[i, j], c_obj[i, j]))
         if fcl.collide(part, obj, request, fcl.CollisionResult()):
             hits[i] |= np.uint32(1 << j)
     return hits, names

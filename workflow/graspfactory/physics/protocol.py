@@ -243,22 +243,6 @@ def squeeze_force(gripper: Gripper, width: float, open_width: float) -> float:
     return driver_torque_limit(gripper, open_width) / _bar_lever(gripper, width)
 
 
-def finger_boxes(sign: float, pad: dict, fin: dict, tcp_z: float) -> list[tuple[np.ndarray, np.ndarray]]:
-    """(centre, half size) of the pad and finger boxes in a finger link frame whose origin is the
-    pad's inner face centre (gripper axes; ``sign`` -1 left, +1 right)."""
-    t = pad["thickness"]
-    boxes = [(np.array([sign * t / 2, 0.0, 0.0]), np.array([t, pad["width"], pad["length"]]) / 2)]
-    lo = fin["base_z"] - tcp_z
-    hi = 0.5 * pad["length"]
-    x0, x1 = t, t + fin["thickness"]
-    boxes.append((np.array([sign * (x0 + x1) / 2, 0.0, (lo + hi) / 2]), np.array([x1 - x0, fin["width"], hi - lo]) / 2))
-    below = -0.5 * pad["length"]
-    if fin["inset"] < t and below - lo > 0:
-        boxes.append((np.array([sign * (fin["inset"] + t) / 2, 0.0, (lo + below) / 2]),
-                      np.array([t - fin["inset"], fin["width"], below - lo]) / 2))
-    return boxes
-
-
 def finger_link_origin(gripper: Gripper, sign: float, width: float) -> np.ndarray:
     """Gripper frame: where a finger link's origin (its pad's inner face centre) is at an opening."""
     k = gripper.spec["kinematics"]
@@ -274,8 +258,8 @@ def finger_travel(gripper: Gripper) -> float:
 
 def hand_reach(gripper: Gripper) -> float:
     """m: no hand point is ever farther than this from the pivot (the start TCP), over any start
-    opening: palm box corners, and finger box corners at the widest opening plus the travel."""
-    pad, fin, kin = gripper.spec["pad"], gripper.spec["finger"], gripper.spec["kinematics"]
+    opening: palm box corners; the pad's boxes at the widest opening plus the travel; and a
+    turning link's joint distance plus its boxes' farthest corner from the joint."""
     corners = np.array([[sx, sy, sz] for sx in (-1, 1) for sy in (-1, 1) for sz in (-1, 1)], dtype=np.float64)
     reach = 0.0
     for w in (gripper.min_width, gripper.max_width):
@@ -284,10 +268,13 @@ def hand_reach(gripper: Gripper) -> float:
             pts = np.asarray(b["center"]) + corners * np.asarray(b["size"]) / 2
             reach = max(reach, float(np.linalg.norm(pts - pivot, axis=1).max()))
         for sign in (-1.0, 1.0):
-            tz = kin["tcp_z"] if kin["type"] == "prismatic" else kin["tcp_z_open"]
-            for c, h in finger_boxes(sign, pad, fin, tz):
+            for c, h in gripper.pad_link_boxes(sign):
                 pts = finger_link_origin(gripper, sign, gripper.max_width) + c + corners * h
                 reach = max(reach, float(np.linalg.norm(pts - pivot, axis=1).max()) + finger_travel(gripper))
+            for _, joint, boxes in gripper.linkage(sign):
+                for c, h, R in boxes:
+                    far = float(np.linalg.norm(c + (corners * h) @ R.T, axis=1).max())
+                    reach = max(reach, float(np.linalg.norm(joint - pivot)) + far)
     return reach
 
 

@@ -331,11 +331,12 @@ class _Static:
         self.qadr = np.array([lay.qadr[f] for f in lay.fingers])
         jid = [mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_JOINT, f) for f in lay.fingers]
         self.dadr = np.array([int(m.jnt_dofadr[j]) for j in jid])
-        # bodies whose poses come back every step (trajectories): the object, palm, pads
-        self.shown = np.array([self.obj, self.palm] + self.pads)
+        # bodies whose poses come back every step (trajectories): the object and the bodies a
+        # recording shows (palm, pads, the links that turn with the drivers)
+        self.shown = np.array([self.obj] + [mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_BODY, b) for b in lay.shown])
 
     def key(self) -> tuple:
-        return (self.obj, self.palm, tuple(self.pads), self.geom_body.tobytes(), self.hand_body.tobytes(),
+        return (self.obj, self.palm, tuple(self.pads), self.shown.tobytes(), self.geom_body.tobytes(), self.hand_body.tobytes(),
                 self.qadr.tobytes(), self.dadr.tobytes())
 
 

@@ -11,7 +11,9 @@ terms:
   position actuators with the grip force as their force range, coupled by a joint equality.
   Four-bar fingers (2F-85): a driver hinge at the knuckle and a pad hinge at the bar's end per
   side, joint equalities pad = -driver and left = right, the drivers' actuators limited to the
-  grip force times the bar's lever at the opening the hand starts at. Gravity is compensated on
+  grip force times the bar's lever at the opening the hand starts at; a linkage fitted to real
+  link meshes adds its real cranks as hinged bodies on the palm, each held to its driver's angle
+  by a joint equality (the hand's geoms never collide with each other). Gravity is compensated on
   every hand body (``gravcomp``), as SAPIEN disables it there.
 - The object: a free body of mesh geoms, one per convex part, at the uniform density at which
   they weigh the object's mass together (``protocol.part_density``);
@@ -51,7 +53,7 @@ import numpy as np
 from scipy.spatial.transform import Rotation
 
 from ...grippers import Gripper
-from ..protocol import (VIRTUAL, BatchRun, Check, ObjectModel, Outcome, bar_radius, finger_boxes, finger_force_limit,
+from ..protocol import (VIRTUAL, BatchRun, Check, ObjectModel, Outcome, bar_radius, finger_force_limit,
                         open_width, world_from_gripper_start)
 from ..robust import NOMINAL, apply
 from . import EngineModelError
@@ -103,7 +105,7 @@ def model_xml(obj: ObjectModel, gripper: Gripper, params: dict, sensors: bool = 
     that it is in the same geom pairs but never touches the hand. The MJX engine pads objects
     with them to a shape class's number of parts (so that one compile serves many objects)."""
     mj = settings(params)
-    kin, pad, fin = gripper.spec["kinematics"], gripper.spec["pad"], gripper.spec["finger"]
+    kin = gripper.spec["kinematics"]
     hand_geom = f'contype="1" conaffinity="2" {_contact_attrs(params)}'
     solref = f'solref="{_f([mj["solref_timeconst"], 1.0])}" solimp="{_f(mj["solimp"])}"'
     light = 'mass="0.01" diaginertia="1e-5 1e-5 1e-5"'
@@ -121,10 +123,10 @@ def model_xml(obj: ObjectModel, gripper: Gripper, params: dict, sensors: bool = 
     for b in gripper.spec["palm"]:
         body.append(f'<geom type="box" pos="{_f(b["center"])}" size="{_f(np.asarray(b["size"]) / 2)}" {hand_geom}/>')
     arm = float(params["finger_armature"])
-    fingers = []
+    fingers, cranks = [], []
     for side, sign in (("left", -1.0), ("right", 1.0)):
         if kin["type"] == "prismatic":
-            boxes = finger_boxes(sign, pad, fin, kin["tcp_z"])
+            boxes = gripper.pad_link_boxes(sign)
             body.append(f'<body name="{side}_finger" pos="0 0 {kin["tcp_z"]!r}" gravcomp="1">'
                         f'<inertial pos="0 0 0" mass="0.015" diaginertia="1e-5 1e-5 1e-5"/>'
                         f'<joint name="{side}_finger" type="slide" axis="{_f([sign, 0, 0])}" '
@@ -146,9 +148,19 @@ def model_xml(obj: ObjectModel, gripper: Gripper, params: dict, sensors: bool = 
                         f'<inertial pos="0 0 0" mass="0.03" diaginertia="1e-5 1e-5 1e-5"/>'
                         f'<joint name="{side}_pad" type="hinge" axis="{ax}" range="{-kin["q_max"]!r} 0" '
                         f'armature="{arm * r * r!r}"/>')
-            body += [f'<geom type="box" pos="{_f(c)}" size="{_f(h)}" {hand_geom}/>'
-                     for c, h in finger_boxes(sign, pad, fin, kin["tcp_z_open"])]
+            body += [f'<geom type="box" pos="{_f(c)}" size="{_f(h)}" {hand_geom}/>' for c, h in gripper.pad_link_boxes(sign)]
             body.append("</body></body>")
+            # the real cranks, on the palm, each turning by q about its own joint (an equality
+            # with the driver below); the driver stays at the arc's centre, as in the SAPIEN engine
+            for name, joint, boxes in gripper.linkage(sign):
+                body.append(f'<body name="{side}_{name}" pos="{_f(joint)}" gravcomp="1">'
+                            f'<inertial pos="0 0 0" mass="0.02" diaginertia="1e-5 1e-5 1e-5"/>'
+                            f'<joint name="{side}_{name}" type="hinge" axis="{ax}" range="0 {kin["q_max"]!r}" '
+                            f'armature="{arm * r * r!r}"/>')
+                body += [f'<geom type="box" pos="{_f(c)}" quat="{_f(_quat(R))}" size="{_f(h)}" {hand_geom}/>'
+                         for c, h, R in boxes]
+                body.append("</body>")
+                cranks.append(f"{side}_{name}")
             fingers.append(f"{side}_driver")
     body.append("</body>")  # the palm
     body += close
@@ -170,6 +182,7 @@ def model_xml(obj: ObjectModel, gripper: Gripper, params: dict, sensors: bool = 
         eq = ('<joint joint1="left_pad" joint2="left_driver" polycoef="0 -1 0 0 0"/>'
               '<joint joint1="right_pad" joint2="right_driver" polycoef="0 -1 0 0 0"/>'
               '<joint joint1="right_driver" joint2="left_driver" polycoef="0 1 0 0 0"/>')
+        eq += "".join(f'<joint joint1="{c}" joint2="{c.split("_")[0]}_driver" polycoef="0 1 0 0 0"/>' for c in cranks)
         r = bar_radius(gripper)
         k, c = float(params["finger_stiffness"]) * r * r, float(params["finger_damping"]) * r * r
     hk, hc = float(params["hand_stiffness"]), float(params["hand_damping"])
@@ -213,8 +226,11 @@ class Layout:
         self.four_bar = gripper.spec["kinematics"]["type"] != "prismatic"
         self.fingers = ["left_driver", "right_driver"] if self.four_bar else ["left_finger", "right_finger"]
         jid = lambda n: mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_JOINT, n)  # noqa: E731
-        self.qadr = {n: int(m.jnt_qposadr[jid(n)]) for n in
-                     [f"v_{v}" for v in VIRTUAL] + self.fingers + (["left_pad", "right_pad"] if self.four_bar else [])}
+        names = [f"v_{v}" for v in VIRTUAL] + self.fingers + (["left_pad", "right_pad"] if self.four_bar else [])
+        # the real cranks of a fitted linkage, which turn with the drivers
+        self.cranks = [f"{side}_{name}" for side in ("left", "right") for name, _, _ in gripper.linkage(1.0)]
+        names += self.cranks
+        self.qadr = {n: int(m.jnt_qposadr[jid(n)]) for n in names}
         self.obj_qadr = int(m.jnt_qposadr[jid("object")])
         self.obj_body = mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_BODY, "object")
         # the object's mesh frame in its body frame (which the aligned free joint put at the
@@ -224,6 +240,10 @@ class Layout:
         self.body_from_object[:3, :3] = Rotation.from_quat(np.asarray(m.site_quat[site])[[1, 2, 3, 0]]).as_matrix()
         self.body_from_object[:3, 3] = m.site_pos[site]
         self.palm_body = mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_BODY, "palm")
+        # the bodies a recording shows: the palm, the pads, and the links that turn with the
+        # drivers where the spec fits them (a driver without boxes shows nothing)
+        pads = ["left_pad", "right_pad"] if self.four_bar else ["left_finger", "right_finger"]
+        self.shown = ["palm"] + pads + self.cranks
         self.finger_act = [m.nu - 2, m.nu - 1]
         s = 0
         self.sensor = {}
@@ -346,6 +366,9 @@ def setup(obj: ObjectModel, gripper: Gripper, poses: np.ndarray, widths: np.ndar
             for side in ("left", "right"):
                 qpos[i, lay.qadr[f"{side}_driver"]] = qd
                 qpos[i, lay.qadr[f"{side}_pad"]] = -qd
+                for c in lay.cranks:
+                    if c.startswith(side):
+                        qpos[i, lay.qadr[c]] = qd
             start_q[i] = qd
         else:
             for f in lay.fingers:
@@ -365,17 +388,18 @@ def setup(obj: ObjectModel, gripper: Gripper, poses: np.ndarray, widths: np.ndar
 
 
 def shown_links(gripper: Gripper, lay: Layout) -> tuple[list[str], list[list]]:
-    """The bodies a recording shows (palm and pads) and each one's boxes, (half size, pose
-    [x y z qw qx qy qz]) in its frame, as the SAPIEN engine's recordings give them."""
-    kin, pad, fin = gripper.spec["kinematics"], gripper.spec["pad"], gripper.spec["finger"]
-    unit = [1.0, 0.0, 0.0, 0.0]
-    boxes = [[(np.asarray(b["size"], dtype=np.float64) / 2, np.concatenate([b["center"], unit])) for b in gripper.spec["palm"]]]
-    names = ["palm"]
-    tz = kin["tcp_z"] if not lay.four_bar else kin["tcp_z_open"]
+    """The bodies a recording shows (:attr:`Layout.shown`: the palm, the pads and the real cranks
+    of a fitted linkage) and each one's boxes, (half size, pose [x y z qw qx qy qz]) in its
+    frame, as the SAPIEN engine's recordings give them."""
+    unit = np.array([1.0, 0.0, 0.0, 0.0])
+    boxes = {"palm": [(np.asarray(b["size"], dtype=np.float64) / 2, np.concatenate([b["center"], unit]))
+                      for b in gripper.spec["palm"]]}
     for side, sign in (("left", -1.0), ("right", 1.0)):
-        names.append(f"{side}_pad" if lay.four_bar else f"{side}_finger")
-        boxes.append([(h, np.concatenate([c, unit])) for c, h in finger_boxes(sign, pad, fin, tz)])
-    return names, boxes
+        boxes[f"{side}_pad" if lay.four_bar else f"{side}_finger"] = [
+            (h, np.concatenate([c, unit])) for c, h in gripper.pad_link_boxes(sign)]
+        for name, _, bx in gripper.linkage(sign):
+            boxes[f"{side}_{name}"] = [(h, np.concatenate([c, _quat(R)])) for c, h, R in bx]
+    return list(lay.shown), [boxes[n] for n in lay.shown]
 
 
 def simulate_batch(obj: ObjectModel, gripper: Gripper, poses: np.ndarray, widths: np.ndarray, params: dict,

@@ -18,8 +18,11 @@ drive targets. Gravity is off for every hand link (the drives need not hold it u
   stays parallel while it moves on the arc and rises as it closes. Another tendon couples the two
   drivers. The driver's torque limit is the grip force times the bar's lever at the opening the
   hand starts at (:func:`driver_torque_limit`; :func:`squeeze_force` gives what the pads then press with).
-  Left out: the underactuated adaptive wrap (the proximal phalanx touching first and the fingertip
-  curling in); only the parallel pinch is modelled, and the drive bars carry no collision shapes.
+  Where the spec fits the linkage to its real link meshes (``links``), the real cranks (the 2F-85's
+  outer knuckle with its outer finger, and its inner knuckle) are links of their own on the palm,
+  each turning about its own joint, held to the driver's angle by a fixed tendon; the hand's shapes
+  never touch each other. Left out: the underactuated adaptive wrap (the proximal phalanx touching
+  first and the fingertip curling in); only the parallel pinch is modelled.
 """
 
 from __future__ import annotations
@@ -35,8 +38,12 @@ from scipy.spatial.transform import Rotation
 
 from ...grippers import Gripper
 from ..protocol import (AXES, FREE_MARGIN, VIRTUAL, ObjectModel, Outcome, between_pads, closed_target,
-                        driver_torque_limit, finger_boxes, free_flight_clear, hand_schedule, open_width,
+                        driver_torque_limit, free_flight_clear, hand_schedule, open_width,
                         part_density, per_gripper, slip_of, world_from_gripper_start)
+
+#: the collision group 2 bit every hand shape of a fitted linkage carries (no self-collision)
+HAND_GROUP = 1 << 30
+
 
 def to_pose(T: np.ndarray) -> sapien.Pose:
     """A (4, 4) transform as a sapien.Pose (quaternion wxyz)."""
@@ -200,7 +207,6 @@ def build_hand(scene: sapien.Scene, gripper: Gripper, world_from_gripper: np.nda
                  mass=float(gripper.spec["mass"]))
     for b in gripper.spec["palm"]:
         palm.add_box_collision(sapien.Pose(b["center"]), np.asarray(b["size"]) / 2, material=mat)
-    pad, fin = gripper.spec["pad"], gripper.spec["finger"]
     kin = gripper.spec["kinematics"]
     finger_links, pad_names = [], []
     half = 0.5 * width
@@ -212,7 +218,7 @@ def build_hand(scene: sapien.Scene, gripper: Gripper, world_from_gripper: np.nda
             f = _link(builder, palm, f"{side}_finger", "prismatic", ap, axis_frame((sign, 0, 0)),
                       [[0.0, 0.5 * gripper.max_width]], mass=0.015)
             # in the finger link frame (= gripper axes, origin on the pad's inner face centre)
-            _finger_boxes(f, sign, pad, fin, zc, mat)
+            _finger_boxes(f, gripper, sign, mat)
             finger_links.append(f)
             pad_names.append(f"{side}_finger")
         else:
@@ -229,7 +235,17 @@ def build_hand(scene: sapien.Scene, gripper: Gripper, world_from_gripper: np.nda
             end = np.array([sign * r * np.cos(phi), 0.0, r * np.sin(phi)])
             p = _link(builder, d, f"{side}_pad", "revolute", sapien.Pose(end) * axis_frame(axis),
                       axis_frame(axis), [[-kin["q_max"], 0.0]], mass=0.03)
-            _finger_boxes(p, sign, pad, fin, kin["tcp_z_open"], mat)
+            _finger_boxes(p, gripper, sign, mat)
+            for name, joint, boxes in gripper.linkage(sign):
+                # a real crank, turning by q about its own joint in the palm (coupled to the
+                # driver below). The driver stays at the arc's centre, so that the pad's contact
+                # forces act at its own joint and its tendon carries no lever: with the driver at
+                # the outer knuckle's joint, the pad 41 mm from the crank's end tilted on the
+                # tendon's give and pressed 6-13 times the grip force (a face grasp on a box)
+                lk = _link(builder, palm, f"{side}_{name}", "revolute", sapien.Pose(joint) * axis_frame(axis),
+                           axis_frame(axis), [[0.0, kin["q_max"]]], mass=0.02)
+                for c, h, R in boxes:
+                    lk.add_box_collision(to_pose(_frame(R, c)), h, material=mat)
             finger_links.append(d)
             finger_links.append(p)
             pad_names.append(f"{side}_pad")
@@ -246,6 +262,13 @@ def build_hand(scene: sapien.Scene, gripper: Gripper, world_from_gripper: np.nda
         if lk.name.startswith(("left", "right")):  # the fingers (pads and finger boxes)
             for shape in lk.get_collision_shapes():
                 _torsional_patch(shape, params)
+        if gripper.links is not None:
+            # a linkage's links overlap at their pins: the hand's shapes never touch each other
+            # (SAPIEN drops a pair whose groups 2 share a bit and whose groups 3 are equal; the
+            # object's group 2 is 0, so it still touches every one of them)
+            for shape in lk.get_collision_shapes():
+                g = list(shape.get_collision_groups())
+                shape.set_collision_groups([g[0], g[1], g[2] | HAND_GROUP, g[3]])
     joints = {j.name: j for j in art.joints}
     virtual = {n: joints[f"v_{n}"] for n in VIRTUAL}
     for j in virtual.values():
@@ -273,6 +296,10 @@ def build_hand(scene: sapien.Scene, gripper: Gripper, world_from_gripper: np.nda
                 joints[f"{side}_{part}"].set_armature(np.array([params["finger_armature"] * r * r], dtype=np.float32))
             art.create_fixed_tendon([links["palm"], links[f"{side}_driver"], links[f"{side}_pad"]], [0, 1, 1],
                                     [0, 1, 1], rest_length=0.0, stiffness=1e5, damping=10.0)
+            for name, _, _ in gripper.linkage(1.0):  # the real cranks turn with the driver
+                joints[f"{side}_{name}"].set_armature(np.array([params["finger_armature"] * r * r], dtype=np.float32))
+                art.create_fixed_tendon([links["palm"], links[f"{side}_driver"], links[f"{side}_{name}"]], [0, -1, 1],
+                                        [0, -1, 1], rest_length=0.0, stiffness=1e5, damping=10.0)
         art.create_fixed_tendon([links["palm"], links["left_driver"], links["right_driver"]], [0, -1, 1], [0, -1, 1],
                                 rest_length=0.0, stiffness=1e5, damping=10.0)
         q = np.zeros(art.dof)
@@ -280,6 +307,8 @@ def build_hand(scene: sapien.Scene, gripper: Gripper, world_from_gripper: np.nda
         for side in ("left", "right"):
             q[names.index(f"{side}_driver")] = qd
             q[names.index(f"{side}_pad")] = -qd
+            for name, _, _ in gripper.linkage(1.0):
+                q[names.index(f"{side}_{name}")] = qd
         fingers = [joints["left_driver"], joints["right_driver"]]
     art.set_qpos(q)
     for j in fingers:
@@ -289,19 +318,32 @@ def build_hand(scene: sapien.Scene, gripper: Gripper, world_from_gripper: np.nda
     # (it keeps its orientation) along an arc of radius r, so by at most its chord, 2 r.
     travel = 0.5 * gripper.max_width if kin["type"] == "prismatic" else 2.0 * r
     reach = 0.0
+    cranks = {f"{side}_{name}" for side in ("left", "right") for name, _, _ in gripper.linkage(1.0)}
     for name, lk in links.items():
         for sh in lk.get_collision_shapes():
             T = to_matrix(lk.entity_pose * sh.local_pose)
             corners = np.array([[sx, sy, sz] for sx in (-1, 1) for sy in (-1, 1) for sz in (-1, 1)]) * sh.half_size
-            d = np.linalg.norm(corners @ T[:3, :3].T + T[:3, 3], axis=1).max()
-            reach = max(reach, d + (0.0 if name == "palm" else travel))
+            pts = corners @ T[:3, :3].T + T[:3, 3]
+            if name in cranks:  # turns about its joint (the link's origin)
+                o = to_matrix(lk.entity_pose)[:3, 3]
+                d = np.linalg.norm(o) + np.linalg.norm(pts - o, axis=1).max()
+            else:
+                d = np.linalg.norm(pts, axis=1).max() + (0.0 if name == "palm" else travel)
+            reach = max(reach, d)
     return Hand(art, virtual, fingers, [links[n] for n in pad_names], links, kin["type"], float(reach))
 
 
-def _finger_boxes(link_builder, sign, pad, fin, tcp_z, mat):
-    """Pad and finger boxes (:func:`~..protocol.finger_boxes`) on a finger link."""
-    for centre, half in finger_boxes(sign, pad, fin, tcp_z):
+def _finger_boxes(link_builder, gripper: Gripper, sign: float, mat):
+    """The boxes that move with a pad (:meth:`~...grippers.Gripper.pad_link_boxes`) on its link,
+    whose origin is the pad's inner face centre."""
+    for centre, half in gripper.pad_link_boxes(sign):
         link_builder.add_box_collision(sapien.Pose(centre), half, material=mat)
+
+
+def _frame(R: np.ndarray, c: np.ndarray) -> np.ndarray:
+    T = np.eye(4)
+    T[:3, :3], T[:3, 3] = R, c
+    return T
 
 
 def simulate(obj: ObjectModel, gripper: Gripper, object_from_gripper: np.ndarray, width: float,
@@ -530,8 +572,7 @@ def _finger_index(hand) -> dict[int, int]:
     """id of each link component that counts as a finger -> finger (0 left, 1 right). The ids are
     those of the Python objects SAPIEN hands back for the components in contacts (the same
     objects, as long as ``hand`` holds them)."""
-    return {id(hand.links[n]): k for k, side in enumerate(("left", "right")) for n in hand.links
-            if n.startswith(side) and not n.endswith("driver")}
+    return {id(pad): k for k, pad in enumerate(hand.pads)}
 
 
 def _contacts(scene, body, finger_of: dict[int, int], dt) -> tuple[list[bool], float, float, bool]:
