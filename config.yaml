@@ -35,7 +35,7 @@ cluster:
   rotation_scale: 0.05
 
 evaluate:                 # physics in SAPIEN; each setting's source is in the schema
-  max_grasps: {franka_panda: 30, robotiq_2f85: 30}   # 30 x 5 trials per object: the default run within 20 min on 2 cores
+  max_grasps: {franka_panda: 24, robotiq_2f85: 24}   # 24 x 5 trials per object: the default run within 20 min on 2 cores
   friction: 0.5           # Dex-Net's robust-metric mean, Isaac Lab's default material
   mass: null              # each object's own: its material's density x its repaired volume
   material: steel
