@@ -109,6 +109,9 @@ def contact_on_pad(mesh: trimesh.Trimesh, poses: np.ndarray, gripper) -> tuple[n
     """
     spec = gripper.spec
     tip = float(gripper.tcp_z(gripper.max_width)) + 0.5 * spec["pad"]["length"]
+    if "finger" not in spec:
+        raise ValueError(f"gripper {gripper.name}: this test needs the prismatic finger boxes (`finger`); "
+                         f"its fingers are fitted links")
     half_w, base = 0.5 * spec["finger"]["width"], spec["finger"]["base_z"]
     pts = mesh.subdivide_to_size(0.002).vertices
     y_off, below_tip = np.full(len(poses), np.nan), np.full(len(poses), np.nan)

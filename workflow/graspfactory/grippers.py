@@ -213,7 +213,12 @@ class Gripper:
                     rots.append(eye)
                 # the cranks at the opening the hand starts at, then at the grasp width: they turn
                 # inward as the hand closes, and one that meets the part on the way stops the
-                # pads short of their contacts (they sweep between the two)
+                # pads short of their contacts. The sweep between the two is not checked (a crank
+                # point strays up to about 5 mm from the line between its end poses); the
+                # simulation sees such a hit (the pads then close on nothing). The pads and what
+                # moves with them stay at the grasp width's depth, opened by the clearance in x
+                # (the convention since the first collide; the simulator starts them at the
+                # opened width's depth, 1-4 mm lower on the 2F-85)
                 for angle in (q, q_closed):
                     R = _turn_y_many(-sign * angle)  # the right driver turns about -y as q grows
                     for _, pivot, boxes in self.linkage(sign):

@@ -295,6 +295,9 @@ def fits_between_open_pads(points: np.ndarray, object_from_gripper: np.ndarray, 
     ``points`` : (m, 3); ``object_from_gripper`` : (n, 4, 4); returns (n,) bool.
     """
     spec = gripper.spec
+    if "finger" not in spec:
+        raise ValueError(f"gripper {gripper.name}: this test needs the prismatic finger boxes (`finger`); "
+                         f"its fingers are fitted links")
     half_w, base = 0.5 * spec["finger"]["width"], spec["finger"]["base_z"]
     tip = float(gripper.tcp_z(gripper.max_width)) + 0.5 * spec["pad"]["length"]
     out = np.zeros(len(object_from_gripper), dtype=bool)
