@@ -67,12 +67,7 @@ def run_collide(mesh, gripper, poses, widths, clearance):
 
 def naive_gripper_meshes(gripper, widths, clearance) -> list[trimesh.Trimesh]:
     """The gripper's boxes at each grasp's opening, as one mesh per grasp (built before timing)."""
-    def frame(b):
-        T = np.eye(4)
-        T[:3, :3], T[:3, 3] = b.rotation, b.center  # the 2F-85's cranks are turned boxes
-        return T
-
-    return [trimesh.util.concatenate([trimesh.creation.box(b.size, frame(b)) for b in gripper.collision_boxes(w, clearance)])
+    return [trimesh.util.concatenate([trimesh.creation.box(b.size, b.transform) for b in gripper.collision_boxes(w, clearance)])
             for w in widths]
 
 

@@ -10,9 +10,7 @@ def gripper_mesh(gripper, width, clearance):
     """The gripper's boxes as one trimesh, for an independent check."""
     parts = []
     for b in gripper.collision_boxes(width, clearance):
-        T = np.eye(4)
-        T[:3, :3], T[:3, 3] = b.rotation, b.center
-        parts.append(trimesh.creation.box(b.size, T))
+        parts.append(trimesh.creation.box(b.size, b.transform))
     return trimesh.util.concatenate(parts)
 
 

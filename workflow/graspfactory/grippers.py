@@ -29,6 +29,12 @@ def _turn_y_many(angles: np.ndarray) -> np.ndarray:
     return np.stack([np.stack([c, z, s], -1), np.stack([z, o, z], -1), np.stack([-s, z, c], -1)], -2)
 
 
+def _side(c, sign: float) -> np.ndarray:
+    """A right-finger point on the given side (the left is the right turned half a turn about z)."""
+    c = np.asarray(c, dtype=np.float64)
+    return np.array([sign * c[0], sign * c[1], c[2]])
+
+
 @dataclass(frozen=True)
 class Box:
     """A box in the gripper frame: its centre, its size along its own axes, and those axes
@@ -38,6 +44,13 @@ class Box:
     center: np.ndarray  # (3,)
     size: np.ndarray  # (3,)
     rotation: np.ndarray = field(default_factory=lambda: np.eye(3))  # (3, 3)
+
+    @property
+    def transform(self) -> np.ndarray:
+        """(4, 4) pose of the box's own frame in the gripper frame."""
+        T = np.eye(4)
+        T[:3, :3], T[:3, 3] = self.rotation, self.center
+        return T
 
 
 @dataclass(frozen=True)
@@ -89,6 +102,11 @@ class Gripper:
         """The linkage's boxes fitted to the real link meshes (``links`` in the spec), or None."""
         return self.spec.get("links")
 
+    @property
+    def crank_names(self) -> list[str]:
+        """Names of the fitted linkage's cranks (:meth:`linkage`), without the side; empty without."""
+        return [lk["name"] for lk in (self.links or {}).get("cranks", [])]
+
     def pad_link_boxes(self, sign: float) -> list[tuple[np.ndarray, np.ndarray]]:
         """(centre, half size) of the boxes that move with a pad, in a frame at the pad's inner
         face centre (gripper axes; ``sign`` -1 left, +1 right): the pad box, then either the
@@ -99,9 +117,7 @@ class Gripper:
         t = pad["thickness"]
         boxes = [(np.array([sign * t / 2, 0.0, 0.0]), np.array([t, pad["width"], pad["length"]]) / 2)]
         if self.links is not None:
-            for b in self.links["pad"]:
-                c = np.asarray(b["center"], dtype=np.float64)
-                boxes.append((np.array([sign * c[0], sign * c[1], c[2]]), np.asarray(b["size"], dtype=np.float64) / 2))
+            boxes += [(_side(b["center"], sign), np.asarray(b["size"], dtype=np.float64) / 2) for b in self.links["pad"]]
             return boxes
         fin, k = s["finger"], s["kinematics"]
         tcp_z = k["tcp_z"] if k["type"] == "prismatic" else k["tcp_z_open"]
@@ -110,8 +126,8 @@ class Gripper:
         x0, x1 = t, t + fin["thickness"]
         boxes.append((np.array([sign * (x0 + x1) / 2, 0.0, (lo + hi) / 2]), np.array([x1 - x0, fin["width"], hi - lo]) / 2))
         below = -0.5 * pad["length"]
-        if fin.get("inset", 0.0) < t and below - lo > 0:
-            inset = fin.get("inset", 0.0)
+        inset = fin["inset"]
+        if inset < t and below - lo > 0:
             boxes.append((np.array([sign * (inset + t) / 2, 0.0, (lo + below) / 2]),
                           np.array([t - inset, fin["width"], below - lo]) / 2))
         return boxes
@@ -127,11 +143,8 @@ class Gripper:
         out = []
         for lk in self.links.get("cranks", []):
             px, pz = lk["pivot"]
-            boxes = []
-            for b in lk["boxes"]:
-                c = np.asarray(b["center"], dtype=np.float64)
-                boxes.append((np.array([sign * c[0], sign * c[1], c[2]]), np.asarray(b["size"], dtype=np.float64) / 2,
-                              _turn_y(sign * float(b.get("pitch", 0.0)))))
+            boxes = [(_side(b["center"], sign), np.asarray(b["size"], dtype=np.float64) / 2,
+                      _turn_y(sign * float(b.get("pitch", 0.0)))) for b in lk["boxes"]]
             out.append((lk["name"], np.array([sign * px, 0.0, pz]), boxes))
         return out
 
@@ -143,10 +156,9 @@ class Gripper:
                 names += [f"{side}_pad", f"{side}_finger", f"{side}_finger_lower"]
                 continue
             names += [f"{side}_pad"] + [f"{side}_finger{i}" for i in range(len(self.links["pad"]))]
-            for name, _, boxes in self.linkage(sign):
-                names += [f"{side}_{name}{i}" for i in range(len(boxes))]
-            for name, _, boxes in self.linkage(sign):
-                names += [f"{side}_{name}{i}_closed" for i in range(len(boxes))]
+            for suffix in ("", "_closed"):  # as the hand starts, at the grasp width
+                for name, _, boxes in self.linkage(sign):
+                    names += [f"{side}_{name}{i}{suffix}" for i in range(len(boxes))]
         return names
 
     def collision_box_arrays(self, widths: np.ndarray, clearance: float = 0.0
@@ -194,7 +206,7 @@ class Gripper:
                 parts = [  # (x0, x1, z0, z1, extent along y), x measured outward from the grasp centre
                     (half, half + pad_t, pad_lo, pad_hi, pad["width"]),
                     (half + pad_t, half + pad_t + fin["thickness"], np.full(n, fin["base_z"]), pad_hi, fin["width"]),
-                    (half + fin.get("inset", 0.0), half + pad_t, np.full(n, fin["base_z"]), pad_lo, fin["width"]),
+                    (half + fin["inset"], half + pad_t, np.full(n, fin["base_z"]), pad_lo, fin["width"]),
                 ]
                 for x0, x1, z0, z1, wy in parts:
                     dx, dz = np.maximum(x1 - x0, 0.0), np.maximum(z1 - z0, 0.0)
@@ -219,9 +231,10 @@ class Gripper:
                 # moves with them stay at the grasp width's depth, opened by the clearance in x
                 # (the convention since the first collide; the simulator starts them at the
                 # opened width's depth, 1-4 mm lower on the 2F-85)
+                cranks = self.linkage(sign)
                 for angle in (q, q_closed):
                     R = _turn_y_many(-sign * angle)  # the right driver turns about -y as q grows
-                    for _, pivot, boxes in self.linkage(sign):
+                    for _, pivot, boxes in cranks:
                         for c, h, Rb in boxes:
                             centres.append(pivot + np.einsum("nij,j->ni", R, c))
                             sizes.append(np.broadcast_to(2 * h, (n, 3)))

@@ -160,7 +160,7 @@ def model_xml(obj: ObjectModel, gripper: Gripper, params: dict, sensors: bool = 
                 body += [f'<geom type="box" pos="{_f(c)}" quat="{_f(_quat(R))}" size="{_f(h)}" {hand_geom}/>'
                          for c, h, R in boxes]
                 body.append("</body>")
-                cranks.append(f"{side}_{name}")
+                cranks.append((side, name))
             fingers.append(f"{side}_driver")
     body.append("</body>")  # the palm
     body += close
@@ -182,7 +182,7 @@ def model_xml(obj: ObjectModel, gripper: Gripper, params: dict, sensors: bool = 
         eq = ('<joint joint1="left_pad" joint2="left_driver" polycoef="0 -1 0 0 0"/>'
               '<joint joint1="right_pad" joint2="right_driver" polycoef="0 -1 0 0 0"/>'
               '<joint joint1="right_driver" joint2="left_driver" polycoef="0 1 0 0 0"/>')
-        eq += "".join(f'<joint joint1="{c}" joint2="{c.split("_")[0]}_driver" polycoef="0 1 0 0 0"/>' for c in cranks)
+        eq += "".join(f'<joint joint1="{side}_{name}" joint2="{side}_driver" polycoef="0 1 0 0 0"/>' for side, name in cranks)
         r = bar_radius(gripper)
         k, c = float(params["finger_stiffness"]) * r * r, float(params["finger_damping"]) * r * r
     hk, hc = float(params["hand_stiffness"]), float(params["hand_damping"])
@@ -228,7 +228,7 @@ class Layout:
         jid = lambda n: mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_JOINT, n)  # noqa: E731
         names = [f"v_{v}" for v in VIRTUAL] + self.fingers + (["left_pad", "right_pad"] if self.four_bar else [])
         # the real cranks of a fitted linkage, which turn with the drivers
-        self.cranks = [f"{side}_{name}" for side in ("left", "right") for name, _, _ in gripper.linkage(1.0)]
+        self.cranks = [f"{side}_{name}" for side in ("left", "right") for name in gripper.crank_names]
         names += self.cranks
         self.qadr = {n: int(m.jnt_qposadr[jid(n)]) for n in names}
         self.obj_qadr = int(m.jnt_qposadr[jid("object")])
@@ -240,8 +240,7 @@ class Layout:
         self.body_from_object[:3, :3] = Rotation.from_quat(np.asarray(m.site_quat[site])[[1, 2, 3, 0]]).as_matrix()
         self.body_from_object[:3, 3] = m.site_pos[site]
         self.palm_body = mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_BODY, "palm")
-        # the bodies a recording shows: the palm, the pads, and the links that turn with the
-        # drivers where the spec fits them (a driver without boxes shows nothing)
+        # the bodies a recording shows: the palm, the pads, and the real cranks of a fitted linkage
         pads = ["left_pad", "right_pad"] if self.four_bar else ["left_finger", "right_finger"]
         self.shown = ["palm"] + pads + self.cranks
         self.finger_act = [m.nu - 2, m.nu - 1]
@@ -366,9 +365,8 @@ def setup(obj: ObjectModel, gripper: Gripper, poses: np.ndarray, widths: np.ndar
             for side in ("left", "right"):
                 qpos[i, lay.qadr[f"{side}_driver"]] = qd
                 qpos[i, lay.qadr[f"{side}_pad"]] = -qd
-                for c in lay.cranks:
-                    if c.startswith(side):
-                        qpos[i, lay.qadr[c]] = qd
+                for name in gripper.crank_names:
+                    qpos[i, lay.qadr[f"{side}_{name}"]] = qd
             start_q[i] = qd
         else:
             for f in lay.fingers:

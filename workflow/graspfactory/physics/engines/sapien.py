@@ -296,7 +296,7 @@ def build_hand(scene: sapien.Scene, gripper: Gripper, world_from_gripper: np.nda
                 joints[f"{side}_{part}"].set_armature(np.array([params["finger_armature"] * r * r], dtype=np.float32))
             art.create_fixed_tendon([links["palm"], links[f"{side}_driver"], links[f"{side}_pad"]], [0, 1, 1],
                                     [0, 1, 1], rest_length=0.0, stiffness=1e5, damping=10.0)
-            for name, _, _ in gripper.linkage(1.0):  # the real cranks turn with the driver
+            for name in gripper.crank_names:  # the real cranks turn with the driver
                 joints[f"{side}_{name}"].set_armature(np.array([params["finger_armature"] * r * r], dtype=np.float32))
                 art.create_fixed_tendon([links["palm"], links[f"{side}_driver"], links[f"{side}_{name}"]], [0, -1, 1],
                                         [0, -1, 1], rest_length=0.0, stiffness=1e5, damping=10.0)
@@ -307,7 +307,7 @@ def build_hand(scene: sapien.Scene, gripper: Gripper, world_from_gripper: np.nda
         for side in ("left", "right"):
             q[names.index(f"{side}_driver")] = qd
             q[names.index(f"{side}_pad")] = -qd
-            for name, _, _ in gripper.linkage(1.0):
+            for name in gripper.crank_names:
                 q[names.index(f"{side}_{name}")] = qd
         fingers = [joints["left_driver"], joints["right_driver"]]
     art.set_qpos(q)
@@ -318,7 +318,7 @@ def build_hand(scene: sapien.Scene, gripper: Gripper, world_from_gripper: np.nda
     # (it keeps its orientation) along an arc of radius r, so by at most its chord, 2 r.
     travel = 0.5 * gripper.max_width if kin["type"] == "prismatic" else 2.0 * r
     reach = 0.0
-    cranks = {f"{side}_{name}" for side in ("left", "right") for name, _, _ in gripper.linkage(1.0)}
+    cranks = {f"{side}_{name}" for side in ("left", "right") for name in gripper.crank_names}
     for name, lk in links.items():
         for sh in lk.get_collision_shapes():
             T = to_matrix(lk.entity_pose * sh.local_pose)
