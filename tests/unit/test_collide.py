@@ -51,12 +51,13 @@ def test_parts_are_named(panda):
     far = np.eye(4)
     far[:3, 3] = [1.0, 0.0, 0.0]
     inside = np.eye(4)
-    inside[:3, 3] = [0.0, 0.0, -0.03]  # palm box around the cube's centre
+    inside[:3, 3] = [0.0, 0.0, -0.03]  # the palm's boxes around the cube's centre
     on_face = np.eye(4)  # approaching along +z from below, pads 5 mm into the cube's lower end
     on_face[:3, 3] = [0.0, 0.0, -0.02 + 0.005 - float(panda.tcp_z(0.04))]
     hits, names = collide(mesh, panda, np.stack([far, inside, on_face]), np.array([0.04, 0.04, 0.04]), 0.005)
     assert hits[0] == 0
-    assert hits[1] & (1 << names.index("palm0"))
+    palm = sum(1 << j for j, n in enumerate(names) if n.startswith("palm"))
+    assert hits[1] & palm
     assert hits[2] == 0
 
 

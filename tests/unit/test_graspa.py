@@ -86,11 +86,19 @@ def test_simox_hand_body_matches_our_palm(panda):
     pts = _wrl_points(require_validation("graspa", "gripper", "iv_8contacts", "hand.wrl"))  # metres, root frame
     G = _gripper_from_simox_root()
     ours = pts @ G[:3, :3].T + G[:3, 3]
-    palm = panda.spec["palm"][0]
-    lo = np.array(palm["center"]) - 0.5 * np.array(palm["size"])
-    hi = np.array(palm["center"]) + 0.5 * np.array(palm["size"])
+    # our palm is boxes fitted to Franka's collision mesh of the hand; their bounds are that mesh's
+    c = np.array([b["center"] for b in panda.spec["palm"]])
+    h = 0.5 * np.array([b["size"] for b in panda.spec["palm"]])
+    lo, hi = (c - h).min(0), (c + h).max(0)
     np.testing.assert_allclose(ours.min(0), lo, atol=0.002)
     np.testing.assert_allclose(ours.max(0), hi, atol=0.002)
+    # Simox's own model of the hand lies inside those boxes (to 1 mm) and fills them near the
+    # fingers: the hand tapers there to y +-19.3 mm, and the top box keeps that within 2 mm
+    inside = (np.abs(ours[:, None, :] - c[None]) <= h[None] + 0.001).all(-1).any(-1)
+    assert inside.all()
+    top = int(np.argmax(c[:, 2]))
+    near = ours[ours[:, 2] >= c[top, 2] - h[top, 2]]
+    assert abs(np.abs(near[:, 1]).max() - h[top, 1]) < 0.002
     # a frame without the quarter turn puts the 204 mm hand body across our y
     wrong = pts @ graspa._rz(0.0)[:3, :3].T
     assert not np.allclose(wrong.max(0), hi, atol=0.002)

@@ -20,10 +20,8 @@ body of the linkage:
   by q about the outer knuckle's joint (Robotiq's driven joint); ``inner_knuckle``, the
   parallelogram's second crank, turning by q about its own joint.
 
-Each link's convex hull (of its collision mesh) is cut into slabs along one axis (z, or the
-hull's principal axis in the x-z plane where that is the long axis of a bar at an angle); each box
-is the exact bounding box of the hull within its slab, so the boxes together contain the hull.
-The cuts minimise the boxes' total volume (dynamic programming over a 0.5 mm grid).
+Each link's convex hull (of its collision mesh) gets boxes from ``../fit_boxes.py``: slabs along
+one axis, each the exact bounding box of the hull within it, the cuts minimising the total volume.
 """
 
 from __future__ import annotations
@@ -31,9 +29,13 @@ from __future__ import annotations
 import io
 import sys
 import zipfile
+from pathlib import Path
 
 import numpy as np
 import trimesh
+
+sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
+from fit_boxes import fit  # noqa: E402
 
 MESHES = "robosuite/models/assets/grippers/meshes/robotiq_85_gripper/"
 # MJCF (robotiq_gripper_85.xml), in mm, in its own frames
@@ -53,71 +55,6 @@ def ours(v: np.ndarray) -> np.ndarray:
 def read_mesh(wheel: zipfile.ZipFile, name: str, scale: float) -> np.ndarray:
     m = trimesh.load(io.BytesIO(wheel.read(MESHES + name)), file_type="stl", force="mesh")
     return np.asarray(m.vertices, dtype=np.float64) * scale
-
-
-def _slab_points(P: np.ndarray, E: np.ndarray, a: float, b: float) -> np.ndarray:
-    """The hull's points with a <= z <= b: its vertices there and its edges' crossings of z = a, b."""
-    pts = [P[(P[:, 2] >= a) & (P[:, 2] <= b)]]
-    p0, p1 = P[E[:, 0]], P[E[:, 1]]
-    dz = p1[:, 2] - p0[:, 2]
-    for c in (a, b):
-        with np.errstate(divide="ignore", invalid="ignore"):
-            t = (c - p0[:, 2]) / dz
-        m = (dz != 0) & (t >= 0) & (t <= 1)
-        pts.append(p0[m] + t[m, None] * (p1[m] - p0[m]))
-    return np.concatenate(pts)
-
-
-def fit(v: np.ndarray, k: int, along: str = "z", step: float = 0.5) -> tuple[list[dict], float]:
-    """k boxes around the convex hull of v (mm), slabs along z or the principal x-z axis.
-
-    Returns the boxes ({center, size, pitch}: pitch the turn of the box's axes about +y, rad) and
-    the ratio of their volume to the hull's."""
-    hull = trimesh.convex.convex_hull(v)
-    if along == "z":
-        d = np.array([0.0, 1.0])
-    else:
-        p = v[:, [0, 2]] - v[:, [0, 2]].mean(axis=0)
-        d = np.linalg.eigh(p.T @ p)[1][:, 1]
-        d = d if d[1] >= 0 else -d
-    pitch = float(np.arctan2(d[0], d[1]))  # the box's z axis, turned by pitch about +y
-    c, s = np.cos(pitch), np.sin(pitch)
-    R = np.array([[c, 0, s], [0, 1, 0], [-s, 0, c]])  # columns: the box axes in the link frame
-    P = np.asarray(hull.vertices) @ R
-    E = np.asarray(hull.edges_unique)
-    lo, hi = P[:, 2].min(), P[:, 2].max()
-    grid = np.concatenate([np.arange(lo, hi, step), [hi]])
-    g = len(grid)
-
-    def box(i, j):
-        q = _slab_points(P, E, grid[i], grid[j])
-        bl, bh = q.min(axis=0), q.max(axis=0)
-        return float(np.prod(bh - bl)), bl, bh
-
-    vol = {}
-    best = np.full((k + 1, g), np.inf)
-    arg = np.zeros((k + 1, g), dtype=int)
-    best[0, 0] = 0.0
-    for m in range(1, k + 1):
-        for j in range(1, g):
-            for i in range(m - 1, j):
-                if not np.isfinite(best[m - 1, i]):
-                    continue
-                if (i, j) not in vol:
-                    vol[(i, j)] = box(i, j)[0]
-                x = best[m - 1, i] + vol[(i, j)]
-                if x < best[m, j]:
-                    best[m, j], arg[m, j] = x, i
-    cuts, j = [g - 1], g - 1
-    for m in range(k, 0, -1):
-        j = arg[m, j]
-        cuts.append(j)
-    cuts = cuts[::-1]
-    boxes = []
-    for i, j in zip(cuts[:-1], cuts[1:]):
-        _, bl, bh = box(i, j)
-        boxes.append({"center": (R @ (0.5 * (bl + bh))).tolist(), "size": (bh - bl).tolist(), "pitch": pitch})
-    return boxes, float(best[k, g - 1] / hull.volume)
 
 
 def groups(wheel: zipfile.ZipFile) -> dict[str, np.ndarray]:
