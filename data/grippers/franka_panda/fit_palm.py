@@ -49,6 +49,7 @@ def main(path: str) -> None:
         v = hand_vertices(wheel)
     boxes, ratio = fit(v, BOXES, "z")
     print(f"# palm: {BOXES} boxes along z, {ratio:.2f} x the hull's volume", file=sys.stderr)
+
     def num(a: float) -> str:  # mm -> m, to 0.01 mm, without an exponent (YAML 1.1 reads "2e-05" as text)
         t = f"{a / 1000.0:.5f}".rstrip("0")
         return "0.0" if float(t) == 0 else t + "0" * t.endswith(".")
