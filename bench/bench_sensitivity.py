@@ -16,7 +16,8 @@ setting changed at a time, everything else at the config's nominal values:
 
 Rows: the nominal label's success rate per gripper, or for the pose rows the mean success
 probability p and the robust success rate (p >= threshold). Prints a table and writes
-bench/out/NAME.json.
+bench/out/NAME.json, where each row also lists the grasps that failed (``<gripper>_failed``: the
+object, the grasp's row in its eval store, the failure), so that any of them can be replayed.
 """
 
 from __future__ import annotations
@@ -80,17 +81,19 @@ def main():
         t = time.perf_counter()
         params = dict(nominal, **change)
         for g, gripper in grippers.items():
-            ok = []
+            ok, failed = [], []
             for (gg, oid), (obj, P, W, _) in grasps.items():
                 if gg != g:
                     continue
-                ok += [x.success for x in evaluate_grasps(obj, gripper, P, W, params, args.threads,
-                                                          trials=[trial] * len(P))]
+                out = evaluate_grasps(obj, gripper, P, W, params, args.threads, trials=[trial] * len(P))
+                ok += [x.success for x in out]
+                failed += [{"object": oid, "row": i, "failure": x.failure} for i, x in enumerate(out) if not x.success]
             row[f"{g}_success_rate"] = float(np.mean(ok))
             row[f"{g}_grasps"] = len(ok)
+            row[f"{g}_failed"] = failed
         row["seconds"] = time.perf_counter() - t
         rows.append(row)
-        print(row, flush=True)
+        print({k: v for k, v in row.items() if not k.endswith("_failed")}, flush=True)
     for t_mm, r_deg in ((2.0, 2.0), (4.0, 4.0)):
         row = {"setting": "pose error", "value": f"{t_mm:g} mm / {r_deg:g} deg"}
         t = time.perf_counter()
@@ -98,7 +101,7 @@ def main():
                   "translation_sigma": t_mm / 1000, "rotation_sigma_deg": r_deg}
         params = dict(nominal, robust=robust)
         for g, gripper in grippers.items():
-            p, ok = [], []
+            p, ok, failed = [], [], []
             for (gg, oid), (obj, P, W, gi) in grasps.items():
                 if gg != g:
                     continue
@@ -106,12 +109,15 @@ def main():
                                          args.threads)
                 p += [lb.probability for lb in labels]
                 ok += [lb.success(robust["threshold"]) for lb in labels]
+                failed += [{"object": oid, "row": i, "failure": lb.failure(robust["threshold"]), "p": lb.probability}
+                           for i, lb in enumerate(labels) if not lb.success(robust["threshold"])]
             row[f"{g}_success_rate"] = float(np.mean(ok))
             row[f"{g}_mean_p"] = float(np.mean(p))
             row[f"{g}_grasps"] = len(ok)
+            row[f"{g}_failed"] = failed
         row["seconds"] = time.perf_counter() - t
         rows.append(row)
-        print(row, flush=True)
+        print({k: v for k, v in row.items() if not k.endswith("_failed")}, flush=True)
     cols = ["setting", "value"] + [f"{g}_{k}" for g in cfg["grippers"] for k in ("success_rate", "mean_p")] + ["seconds"]
     print(table(rows, cols))
     print("json:", write_json(args.name, {"results": str(res), "per_object": args.per_object, "rows": rows,
