@@ -194,17 +194,21 @@ def test_labels_are_the_ones_physics_leaves_no_doubt_about(first_run):
     """End to end, the wedge's evaluated grasps (see write_wedge) get the labels the statics give
     in their nominal trial (the other trials move the hand and the friction, which the statics
     below do not cover): every grasp across two parallel faces holds; every grasp across the two
-    legs fails unless the squeeze drives the part into the palm. So the run's nominal success
-    rate is neither 0 nor 1."""
+    legs fails unless the squeeze drives the part into the palm (or it starts near enough to the
+    palm to be stopped by it). So the run's nominal success rate is neither 0 nor 1."""
     import trimesh
 
     import graspfactory
+
+    from graspfactory.grippers import load_gripper
 
     wd, _ = first_run
     lean = 2 * np.degrees(WEDGE_HALF_ANGLE)
     for g in ("franka_panda", "robotiq_2f85"):
         o = graspfactory.load(wd / f"results/dataset/{g}.zarr").object("wedge")
         mesh = o.mesh()
+        palm_top = max(b["center"][2] + 0.5 * b["size"][2] for b in load_gripper(REPO / "data" / "grippers" / g).spec["palm"])
+        extent = float(np.max(mesh.extents))
         faces, legs = [], []
         for i in np.flatnonzero(o.evaluated):
             _, _, tri = trimesh.proximity.closest_point(mesh, o.grasps["contact_points"][i])
@@ -213,11 +217,17 @@ def test_labels_are_the_ones_physics_leaves_no_doubt_about(first_run):
             # the legs' squeeze drives the part along -y (towards its wide side); the approach
             # axis z points from the palm to the part, so a positive component is away from the palm
             away = float(np.array([0.0, -1.0, 0.0]) @ o.poses[i][:3, 2])
+            # how far the part starts in front of the palm (gripper frame): over the squeeze's whole
+            # travel, at most the part's extent, a push with a component -away towards the palm
+            # brings it up to -away x extent closer, so a part that starts nearer may be stopped
+            # by the palm (at 7eddb43 a leg grasp 2.1 mm in front of the palm, away -0.08, held)
+            P = np.linalg.inv(o.poses[i])
+            clearance = float((mesh.vertices @ P[:3, :3].T + P[:3, 3])[:, 2].min()) - palm_top
             row = (int(i), bool(o.grasps["nominal_success"][i]), int(o.grasps["nominal_failure"][i]), round(away, 2))
             if opposed < 1.0:
                 faces.append(row)
-            elif abs(opposed - lean) < 1.0 and away > -0.1:  # sideways or out through the fingertips
-                legs.append(row)
+            elif abs(opposed - lean) < 1.0 and away > -0.1 and clearance > max(0.0, -away) * extent:
+                legs.append(row)  # sideways or out through the fingertips, beyond the palm's reach
         assert faces and legs, (g, faces, legs)
         from graspfactory.physics.labels import FAILURES
 
