@@ -77,3 +77,13 @@ def fit(v: np.ndarray, k: int, along: str = "z", step: float = 0.5) -> tuple[lis
     return boxes, float(best[k, g - 1] / hull.volume)
 
 
+
+
+def yaml_metres(x) -> str:
+    """A list of mm values as metres for ``gripper.yaml``, to 0.01 mm, without an exponent (YAML 1.1
+    reads ``2e-05`` as text)."""
+    def num(a: float) -> str:
+        t = f"{float(a) / 1000.0:.5f}".rstrip("0")
+        return "0.0" if float(t) == 0 else t + "0" * t.endswith(".")
+
+    return "[" + ", ".join(num(a) for a in x) + "]"

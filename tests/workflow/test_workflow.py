@@ -199,7 +199,6 @@ def test_labels_are_the_ones_physics_leaves_no_doubt_about(first_run):
     import trimesh
 
     import graspfactory
-
     from graspfactory.grippers import load_gripper
 
     wd, _ = first_run

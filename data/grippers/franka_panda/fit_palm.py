@@ -29,7 +29,7 @@ import numpy as np
 import trimesh
 
 sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
-from fit_boxes import fit  # noqa: E402
+from fit_boxes import fit, yaml_metres as r  # noqa: E402
 
 HAND = "genesis/assets/xml/franka_emika_panda/assets/hand.stl"
 #: boxes along z: six keep the hull's taper near the fingers (y +-20.5 mm at z 50-66 instead of
@@ -49,13 +49,6 @@ def main(path: str) -> None:
         v = hand_vertices(wheel)
     boxes, ratio = fit(v, BOXES, "z")
     print(f"# palm: {BOXES} boxes along z, {ratio:.2f} x the hull's volume", file=sys.stderr)
-
-    def num(a: float) -> str:  # mm -> m, to 0.01 mm, without an exponent (YAML 1.1 reads "2e-05" as text)
-        t = f"{a / 1000.0:.5f}".rstrip("0")
-        return "0.0" if float(t) == 0 else t + "0" * t.endswith(".")
-
-    def r(x) -> str:
-        return "[" + ", ".join(num(float(a)) for a in x) + "]"
 
     print("palm:")
     for b in boxes:

@@ -35,7 +35,7 @@ import numpy as np
 import trimesh
 
 sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
-from fit_boxes import fit  # noqa: E402
+from fit_boxes import fit, yaml_metres as r  # noqa: E402
 
 MESHES = "robosuite/models/assets/grippers/meshes/robotiq_85_gripper/"
 # MJCF (robotiq_gripper_85.xml), in mm, in its own frames
@@ -86,7 +86,6 @@ def main(path: str) -> None:
         boxes, ratio = fit(g[name], k, along)
         out[name] = boxes
         print(f"# {name}: {k} boxes along {along}, {ratio:.2f} x the hull's volume", file=sys.stderr)
-    r = lambda x: [round(float(a) / 1000.0, 5) for a in x]  # noqa: E731  mm -> m, 0.01 mm
     print("palm:")
     for b in out["palm"]:
         print(f"  - {{center: {r(b['center'])}, size: {r(b['size'])}}}")
