@@ -22,6 +22,7 @@ import hashlib
 import json
 import os
 import shutil
+import warnings
 from dataclasses import dataclass, field
 from importlib.metadata import PackageNotFoundError, version
 from pathlib import Path
@@ -30,9 +31,17 @@ from typing import Any
 import numpy as np
 import zarr
 from zarr.codecs import ZstdCodec
+from zarr.errors import ZarrUserWarning
 from zarr.storage import LocalStore
 
 from . import __version__
+
+# Snakemake marks every directory() output, so every store the workflow writes, with an empty
+# `.snakemake_timestamp` file inside it; zarr warns about that file whenever it lists a group's
+# members. The file is Snakemake's, expected and harmless, and no user can act on the warning:
+# exactly that one is ignored (any other unrecognised object in a store is still reported).
+warnings.filterwarnings("ignore", message=r"Object at \.snakemake_timestamp is not recognized",
+                        category=ZarrUserWarning)
 
 SCHEMA_VERSION = 1
 NAMESPACE = "graspfactory"
