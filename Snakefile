@@ -21,7 +21,7 @@ min_version("9.0")
 configfile: "config.yaml"
 
 
-validate(config, "workflow/schemas/config.schema.yaml")
+validate(config, "workflow/graspfactory/schemas/config.schema.yaml")
 
 
 include: "workflow/rules/common.smk"

@@ -1,5 +1,5 @@
 # graspfactory configuration: science only (what is computed). Every key is described, with its
-# default, in workflow/schemas/config.schema.yaml; keys left out take those defaults.
+# default, in workflow/graspfactory/schemas/config.schema.yaml; keys left out take those defaults.
 seed: 0
 manifest: data/objects/manifest.tsv     # the thirteen embedded default objects
 grippers: [franka_panda, robotiq_2f85]

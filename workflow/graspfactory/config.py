@@ -1,15 +1,24 @@
-"""Loading and validating the configuration (schema in workflow/schemas/config.schema.yaml)."""
+"""Loading and validating the configuration and the specs (config, gripper, manifest schemas).
+
+The schemas are package data: their one source is ``workflow/graspfactory/schemas/*.yaml``, read
+with :mod:`importlib.resources`, so that an installed wheel validates exactly as a checkout does
+(the Snakefile validates its config against the same file, by its path in the repository).
+"""
 
 from __future__ import annotations
 
 import os
+from importlib.resources import files
+from importlib.resources.abc import Traversable
 from pathlib import Path
 from typing import Any
 
 import yaml
 from jsonschema import Draft202012Validator, validators
 
-SCHEMA_DIR = Path(__file__).resolve().parent.parent / "schemas"
+from .errors import ConfigError
+
+SCHEMA_DIR: Traversable = files("graspfactory") / "schemas"
 CONFIG_SCHEMA = SCHEMA_DIR / "config.schema.yaml"
 GRIPPER_SCHEMA = SCHEMA_DIR / "gripper.schema.yaml"
 MANIFEST_SCHEMA = SCHEMA_DIR / "manifest.schema.yaml"
@@ -35,19 +44,35 @@ def _copy(x):
 DefaultFillingValidator = _with_defaults(Draft202012Validator)
 
 
-def load_schema(path: str | os.PathLike) -> dict:
-    with open(path) as f:
-        return yaml.safe_load(f)
+def load_schema(path: str | os.PathLike | Traversable) -> dict:
+    """A schema, from a path or a package resource (:data:`CONFIG_SCHEMA`, ...)."""
+    text = path.read_text() if isinstance(path, Traversable) else Path(path).read_text()
+    return yaml.safe_load(text)
 
 
-def validate(instance: Any, schema_path: str | os.PathLike, what: str) -> Any:
-    """Validate ``instance`` in place against a schema, filling defaults; raise a readable error."""
+def _violation(e) -> str:
+    """One schema violation as ``key: what is wrong (schema: the constraint)``."""
+    path = [str(p) for p in e.absolute_path]
+    if e.validator == "additionalProperties" and isinstance(e.instance, dict):
+        known = e.schema.get("properties", {})
+        extra = sorted(str(k) for k in e.instance if k not in known)
+        return f"{'/'.join(path + [', '.join(extra)])}: not a key of this section (schema: additionalProperties false)"
+    if e.validator == "required":
+        missing = [k for k in e.validator_value if isinstance(e.instance, dict) and k not in e.instance]
+        return f"{'/'.join(path + missing[:1]) or '<top level>'}: required, missing (schema: required)"
+    return f"{'/'.join(path) or '<top level>'}: {e.message} (schema: {e.validator})"
+
+
+def validate(instance: Any, schema_path: str | os.PathLike | Traversable, what: str) -> Any:
+    """Validate ``instance`` in place against a schema, filling defaults. Raises a
+    :class:`~graspfactory.errors.ConfigError` whose message is one line: the first violation (by
+    key) and how many more there are; ``errors`` lists them all."""
     schema = load_schema(schema_path)
     v = DefaultFillingValidator(schema)
-    errors = sorted(v.iter_errors(instance), key=lambda e: list(e.absolute_path))
+    errors = [_violation(e) for e in sorted(v.iter_errors(instance), key=lambda e: [str(p) for p in e.absolute_path])]
     if errors:
-        lines = [f"{what}: " + "/".join(map(str, e.absolute_path)) + f": {e.message}" for e in errors]
-        raise ValueError("invalid " + "\n".join(lines))
+        more = f" (and {len(errors) - 1} more)" if len(errors) > 1 else ""
+        raise ConfigError(f"invalid {what}: {errors[0]}{more}", [f"{what}: {x}" for x in errors])
     return instance
 
 

@@ -6,6 +6,10 @@ stage passes the rejection on, so the run finishes and the report lists it.
 
 A :class:`StageError` is a failure that must stop this object's job loudly (a file that no longer
 matches its manifest sha256, a broken config). Both name the object, the stage and the reason.
+
+An :class:`InputError` (and its kind :class:`ConfigError`, a config or spec that breaks its
+schema) is something the user gave that cannot be used as it is. Library code raises these and
+never exits; only ``cli.py`` turns them into a message and an exit code.
 """
 
 from __future__ import annotations
@@ -28,6 +32,15 @@ class StageError(GraspFactoryError):
 class InputError(GraspFactoryError, ValueError):
     """A file or argument given by the user that cannot be used as it is (a grasp file's shapes,
     widths the gripper cannot open to, a mesh without units): the command says why and stops."""
+
+
+class ConfigError(InputError):
+    """A config file, gripper spec or manifest row that breaks its schema. The message is one
+    line: the key and the constraint it breaks (``errors`` holds every violation found)."""
+
+    def __init__(self, message: str, errors: list[str] | None = None):
+        self.errors = errors or [message]
+        super().__init__(message)
 
 
 class Rejection(GraspFactoryError):
