@@ -115,20 +115,3 @@ def test_a_spec_needs_finger_or_links(tmp_path):
     (d / "gripper.yaml").write_text(yaml.safe_dump(spec))
     with pytest.raises(ValueError, match="needs `finger`"):
         load_gripper(d)
-
-
-def box_corners(center, size, rotation) -> np.ndarray:
-    """A box's 8 corners, in a fixed order whatever its axes' order and signs."""
-    signs = np.array([[a, b, c] for a in (-1, 1) for b in (-1, 1) for c in (-1, 1)], dtype=np.float64)
-    p = np.asarray(center) + (signs * np.asarray(size) / 2) @ np.asarray(rotation).T
-    return p[np.lexsort(np.round(p, 6).T[::-1])]
-
-
-def collide_corners(gripper, width) -> np.ndarray:
-    """Every collision box of ``collide`` at an opening (no clearance), as corners, sorted; the
-    cranks as the hand starts (not their ``_closed`` copies at the grasp width)."""
-    c, s, R = gripper.collision_box_arrays(np.array([width]))
-    names = gripper.part_names()
-    boxes = [box_corners(c[0, j], s[0, j], R[0, j]) for j in range(c.shape[1])
-             if np.all(s[0, j] > 0) and not names[j].endswith("_closed")]
-    return np.stack(sorted(boxes, key=lambda b: tuple(np.round(b.mean(axis=0), 6))))

@@ -17,7 +17,7 @@ from graspfactory.physics.engines import mujoco as c_engine  # noqa: E402
 from graspfactory.physics.robust import Trial  # noqa: E402
 from graspfactory.physics.stages import protocol_for  # noqa: E402
 
-from test_physics import box_model, face_grasp  # noqa: E402
+from conftest import box_model, face_grasp  # noqa: E402
 
 # closed_width tolerance (m), MJX against MuJoCo C. Measured on these grasps: Panda up to
 # 5.7e-5 in float64 (1.7e-6 in float32), 2F-85 up to 5.0e-4 (4.4e-4 in float32); float32 and

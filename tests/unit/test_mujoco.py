@@ -7,7 +7,7 @@ import trimesh
 
 pytest.importorskip("mujoco")
 
-from test_physics import box_model, face_grasp  # noqa: E402
+from conftest import box_model, face_grasp  # noqa: E402
 
 from graspfactory.physics.engines import mujoco as engine  # noqa: E402
 from graspfactory.physics.protocol import squeeze_force  # noqa: E402
@@ -225,7 +225,7 @@ def test_the_hand_is_the_collide_stage_s_boxes(grip, params, request):
     ``collide`` checks at that opening, the 2F-85's real cranks included."""
     import mujoco
 
-    from test_grippers import box_corners, collide_corners
+    from conftest import box_corners, collide_corners
 
     g = request.getfixturevalue(grip)
     widths = np.array([0.01, 0.045, g.max_width - 0.01])

@@ -9,19 +9,7 @@ from graspfactory.physics.protocol import ObjectModel
 from graspfactory.physics.protocol import squeeze_force
 from graspfactory.physics.stages import evaluate_grasps, outcome_dict, protocol_for
 
-
-def box_model(extents=(0.05, 0.03, 0.04), mass=0.2):
-    b = trimesh.creation.box(extents)
-    return ObjectModel([b.vertices], mass, b.volume, np.zeros(3), b.vertices, b.faces)
-
-
-def face_grasp(gripper, width, yaw=0.0, offset=(0.0, 0.0, 0.0)):
-    """Fingers closing along object x (rotated by yaw about z), approaching along object +z,
-    TCP at the object centre + offset."""
-    T = np.eye(4)
-    T[:3, :3] = trimesh.transformations.rotation_matrix(yaw, [0, 0, 1])[:3, :3]
-    T[:3, 3] = np.asarray(offset) - float(gripper.tcp_z(width)) * T[:3, 2]
-    return T
+from conftest import box_model, face_grasp
 
 
 @pytest.fixture(scope="module")
@@ -382,7 +370,7 @@ def test_contact_manifolds_per_gripper(params, panda, robotiq):
 def test_the_hand_is_the_collide_stage_s_boxes(grip, params, request):
     """SAPIEN's hand, built open to a width, has the boxes ``collide`` checked at that width: the
     palm, the pads and what moves with them, and the 2F-85's real cranks turned to the driver angle."""
-    from test_grippers import box_corners, collide_corners
+    from conftest import box_corners, collide_corners
 
     from graspfactory.physics.engines import sapien as engine
 

@@ -106,7 +106,7 @@ def test_how_far_a_hand_starts_below_a_support_plane(grip, params, request):
     at, checked against each box's support along the normal (a different formula from the
     corners'), and unchanged by a change of object frame."""
     from scipy.spatial.transform import Rotation
-    from test_physics import face_grasp
+    from conftest import face_grasp
 
     from graspfactory.physics.protocol import below_support, open_width
 

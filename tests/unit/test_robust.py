@@ -2,7 +2,7 @@
 
 import numpy as np
 import pytest
-from test_physics import box_model, face_grasp
+from conftest import box_model, face_grasp
 
 from graspfactory.physics.robust import NOMINAL, Trial, apply, draw_trials, pose_delta, robust_failure, trials_for
 from graspfactory.physics.stages import evaluate_robust, outcome_dict, robust_arrays, robust_summary, protocol_for
