@@ -275,3 +275,34 @@ def load_gripper(folder: str | os.PathLike) -> Gripper:
 def gripper_dirs(root: str | os.PathLike) -> list[Path]:
     """Every gripper folder under ``root``."""
     return sorted(p.parent for p in Path(root).glob("*/gripper.yaml"))
+
+
+def builtin_gripper_root() -> Path:
+    """The folder of the built-in grippers, one folder each (what ``gripper_dir`` names in the config).
+
+    Their one source is ``data/grippers/`` in the repository. A wheel carries them as package data,
+    ``graspfactory/builtin_grippers/`` (copied there at build time by setup.py), read with
+    :mod:`importlib.resources`; a checkout (an editable install) has no copy and reads
+    ``data/grippers/`` in place.
+    """
+    from importlib.resources import files
+
+    packaged = files("graspfactory") / "builtin_grippers"
+    if packaged.is_dir():
+        return Path(str(packaged))
+    return Path(__file__).resolve().parents[2] / "data" / "grippers"
+
+
+def find_gripper(gripper: str | os.PathLike) -> Path:
+    """The gripper a user names: a folder holding gripper.yaml (or that file), else the name of a
+    built-in gripper (``franka_panda``, ``robotiq_2f85``)."""
+    from .errors import InputError
+
+    path = Path(gripper)
+    if path.exists():
+        return path
+    builtin = builtin_gripper_root() / str(gripper)
+    if path.name == str(gripper) and (builtin / "gripper.yaml").is_file():
+        return builtin
+    names = ", ".join(p.name for p in gripper_dirs(builtin_gripper_root()))
+    raise InputError(f"gripper {str(gripper)!r}: no such folder, nor a built-in gripper (built-in: {names})")
