@@ -2,19 +2,15 @@
 of every grasp one world of one batch (``mujoco.batch.Batch``, stepped on threads in C; its results
 are bit-identical at any thread count and do not depend on the batch around a world).
 
-The model (:func:`model_xml`) is the hand and the object the SAPIEN engine builds, in MuJoCo's
-terms:
+The model (:func:`model_spec`, built with MuJoCo's model-editing API, ``mujoco.MjSpec``) is the
+hand and the object the SAPIEN engine builds, in MuJoCo's terms:
 
-- The hand: six virtual joints (slide x, y, z, then hinge yaw, roll, pitch about the world axes
-  through the start TCP, the world origin) carry the palm; each is driven by a position actuator
-  (``hand_stiffness``, ``hand_damping``). Prismatic fingers (Panda): a slide joint per finger,
-  position actuators with the grip force as their force range, coupled by a joint equality.
-  Four-bar fingers (2F-85): a driver hinge at the knuckle and a pad hinge at the bar's end per
-  side, joint equalities pad = -driver and left = right, the drivers' actuators limited to the
-  grip force times the bar's lever at the opening the hand starts at; a linkage fitted to real
-  link meshes adds its real cranks as hinged bodies on the palm, each held to its driver's angle
-  by a joint equality (the hand's geoms never collide with each other). Gravity is compensated on
-  every hand body (``gravcomp``), as SAPIEN disables it there.
+- The hand: the description every engine builds (``physics/hand.py``): a body per link, a slide
+  or hinge joint per moving joint (the virtual ones unlimited, with ``evaluate.mujoco``'s
+  ``hand_armature``), position actuators on the virtual joints and on the finger drives (their
+  force range the drive's limit), a joint equality per coupling. The hand's geoms collide with
+  the object only, never with each other. Gravity is compensated on every hand body
+  (``gravcomp``), as SAPIEN disables it there.
 - The object: a free body of mesh geoms, one per convex part, at the uniform density at which
   they weigh the object's mass together (``protocol.part_density``);
   its gravity is compensated while the hand closes and switched on when closing ends. Its free
@@ -41,7 +37,7 @@ terms:
   flat pad several points.
 
 Its numerical settings are ``evaluate.mujoco`` (time step, solver iterations, cone, impratio,
-check stride); what it reports at each check is MuJoCo's contact sensors' (:func:`model_xml`).
+check stride); what it reports at each check is MuJoCo's contact sensors' (:func:`model_spec`).
 """
 
 from __future__ import annotations
@@ -53,8 +49,9 @@ import numpy as np
 from scipy.spatial.transform import Rotation
 
 from ...grippers import Gripper
-from ..protocol import (VIRTUAL, BatchRun, Check, ObjectModel, Outcome, bar_radius, finger_force_limit,
-                        open_width, world_from_gripper_start)
+from ..hand import hand_model, link_boxes, start_positions
+from ..protocol import (VIRTUAL, BatchRun, Check, ObjectModel, Outcome, finger_force_limit, open_width,
+                        world_from_gripper_start)
 from ..robust import NOMINAL, apply
 from . import EngineModelError
 
@@ -74,147 +71,139 @@ def settings(params: dict) -> dict:
     return {**DEFAULTS, **(params.get("mujoco") or {})}
 
 
-def _f(v) -> str:
-    return " ".join(repr(float(x)) for x in np.ravel(v))
-
-
 def _quat(R: np.ndarray) -> np.ndarray:
     x, y, z, w = Rotation.from_matrix(R).as_quat()
     return np.array([w, x, y, z])
 
 
-def _contact_attrs(params: dict) -> str:
+def _contact(geom, params: dict) -> None:
     mu = float(params["friction"])
     a = float(params.get("patch_radius", 0.0)) or float(params.get("min_patch_radius", 0.0))
     if a > 0:
-        return f'condim="4" friction="{_f([mu, 2.0 / 3.0 * mu * a, 0.0])}"'
-    return f'condim="3" friction="{_f([mu, 0.0, 0.0])}"'
+        geom.condim, geom.friction = 4, [mu, 2.0 / 3.0 * mu * a, 0.0]
+    else:
+        geom.condim, geom.friction = 3, [mu, 0.0, 0.0]
 
 
-#: m: where padding parts (``model_xml``'s ``dummy_parts``) sit, along the object frame's x
+#: m: where padding parts (``model_spec``'s ``dummy_parts``) sit, along the object frame's x
 DUMMY_DISTANCE = 100.0
+#: MuJoCo's contact sensor reductions (``reduce``: the sensor's intprm[1])
+_MINDIST, _NETFORCE = 1, 3
 
 
-def model_xml(obj: ObjectModel, gripper: Gripper, params: dict, sensors: bool = True, dummy_parts: int = 0) -> str:
-    """MJCF of the hand and the object (the object at the origin; each world sets its pose), with
-    the contact and frame sensors this engine reads (``sensors``; MJX reads its contacts itself).
+def _contact_sensor(spec, name: str, objtype, objname: str, data: tuple, reduce: int) -> None:
+    import mujoco
+
+    bits = sum(1 << int(getattr(mujoco.mjtConDataField, f"mjCONDATA_{d.upper()}")) for d in data)
+    spec.add_sensor(name=name, type=mujoco.mjtSensor.mjSENS_CONTACT, objtype=objtype, objname=objname,
+                    reftype=mujoco.mjtObj.mjOBJ_BODY, refname="object", intprm=[bits, reduce, 1])
+
+
+def model_spec(obj: ObjectModel, gripper: Gripper, params: dict, sensors: bool = True, dummy_parts: int = 0):
+    """The hand (:func:`~..hand.hand_model`, built open to ``max_width``: each world sets its palm's
+    offset, its start and its finger drives' force range) and the object (at the origin; each world
+    sets its pose), as a ``mujoco.MjSpec``, with the contact and frame sensors this engine reads
+    (``sensors``; MJX reads its contacts itself).
 
     ``dummy_parts``: that many more parts on the object (named on from its own, ``part{k}``...),
     each a 1 cm cube :data:`DUMMY_DISTANCE` from the object's origin, massless (density 0: the
     body's mass, centre of mass and inertia are its parts') and colliding as the parts do, so
     that it is in the same geom pairs but never touches the hand. The MJX engine pads objects
     with them to a shape class's number of parts (so that one compile serves many objects)."""
+    import mujoco
+
     mj = settings(params)
-    kin = gripper.spec["kinematics"]
-    hand_geom = f'contype="1" conaffinity="2" {_contact_attrs(params)}'
-    solref = f'solref="{_f([mj["solref_timeconst"], 1.0])}" solimp="{_f(mj["solimp"])}"'
-    light = 'mass="0.01" diaginertia="1e-5 1e-5 1e-5"'
-    axes = {"x": "1 0 0", "y": "0 1 0", "z": "0 0 1", "yaw": "0 0 1", "roll": "1 0 0", "pitch": "0 1 0"}
-    hand_arm = float(mj["hand_armature"])
-    body, close = [], []
-    for name in VIRTUAL:
-        jt = "slide" if name in ("x", "y", "z") else "hinge"
-        body.append(f'<body name="v_{name}" gravcomp="1"><inertial pos="0 0 0" {light}/>'
-                    f'<joint name="v_{name}" type="{jt}" axis="{axes[name]}" limited="false" armature="{hand_arm!r}"/>')
-        close.append("</body>")
-    W0 = world_from_gripper_start(gripper, gripper.max_width)
-    body.append(f'<body name="palm" pos="{_f(W0[:3, 3])}" quat="{_f(_quat(W0[:3, :3]))}" gravcomp="1">'
-                f'<inertial pos="0 0 0" mass="{float(gripper.spec["mass"])!r}" diaginertia="1e-5 1e-5 1e-5"/>')
-    for b in gripper.spec["palm"]:
-        body.append(f'<geom type="box" pos="{_f(b["center"])}" size="{_f(np.asarray(b["size"]) / 2)}" {hand_geom}/>')
-    arm = float(params["finger_armature"])
-    fingers, cranks = [], []
-    for side, sign in (("left", -1.0), ("right", 1.0)):
-        if kin["type"] == "prismatic":
-            boxes = gripper.pad_link_boxes(sign)
-            body.append(f'<body name="{side}_finger" pos="0 0 {kin["tcp_z"]!r}" gravcomp="1">'
-                        f'<inertial pos="0 0 0" mass="0.015" diaginertia="1e-5 1e-5 1e-5"/>'
-                        f'<joint name="{side}_finger" type="slide" axis="{_f([sign, 0, 0])}" '
-                        f'range="0 {0.5 * gripper.max_width!r}" armature="{arm!r}"/>')
-            body += [f'<geom type="box" pos="{_f(c)}" size="{_f(h)}" {hand_geom}/>' for c, h in boxes]
-            body.append("</body>")
-            fingers.append(f"{side}_finger")
-        else:
-            r = bar_radius(gripper)
-            phi = np.arctan2(kin["gap_sin"], kin["gap_cos"])
-            xc, zc = 0.5 * kin["gap_offset"], kin["tcp_z_open"] - 0.5 * kin["gap_sin"]
-            ax = _f([0, -sign, 0])
-            end = [sign * r * np.cos(phi), 0.0, r * np.sin(phi)]
-            body.append(f'<body name="{side}_driver" pos="{_f([sign * xc, 0, zc])}" gravcomp="1">'
-                        f'<inertial pos="0 0 0" mass="0.02" diaginertia="1e-5 1e-5 1e-5"/>'
-                        f'<joint name="{side}_driver" type="hinge" axis="{ax}" range="0 {kin["q_max"]!r}" '
-                        f'armature="{arm * r * r!r}"/>'
-                        f'<body name="{side}_pad" pos="{_f(end)}" gravcomp="1">'
-                        f'<inertial pos="0 0 0" mass="0.03" diaginertia="1e-5 1e-5 1e-5"/>'
-                        f'<joint name="{side}_pad" type="hinge" axis="{ax}" range="{-kin["q_max"]!r} 0" '
-                        f'armature="{arm * r * r!r}"/>')
-            body += [f'<geom type="box" pos="{_f(c)}" size="{_f(h)}" {hand_geom}/>' for c, h in gripper.pad_link_boxes(sign)]
-            body.append("</body></body>")
-            # the real cranks, on the palm, each turning by q about its own joint (an equality
-            # with the driver below); the driver stays at the arc's centre, as in the SAPIEN engine
-            for name, joint, boxes in gripper.linkage(sign):
-                body.append(f'<body name="{side}_{name}" pos="{_f(joint)}" gravcomp="1">'
-                            f'<inertial pos="0 0 0" mass="0.02" diaginertia="1e-5 1e-5 1e-5"/>'
-                            f'<joint name="{side}_{name}" type="hinge" axis="{ax}" range="0 {kin["q_max"]!r}" '
-                            f'armature="{arm * r * r!r}"/>')
-                body += [f'<geom type="box" pos="{_f(c)}" quat="{_f(_quat(R))}" size="{_f(h)}" {hand_geom}/>'
-                         for c, h, R in boxes]
-                body.append("</body>")
-                cranks.append((side, name))
-            fingers.append(f"{side}_driver")
-    body.append("</body>")  # the palm
-    body += close
-    # the object, its convex parts at uniform density
-    density = obj.density
-    assets = [f'<mesh name="part{i}" vertex="{_f(h)}"/>' for i, h in enumerate(obj.hulls)]
-    obj_geoms = [f'<geom type="mesh" mesh="part{i}" density="{density!r}" contype="2" conaffinity="1" '
-                 f'{_contact_attrs(params)}/>' for i in range(len(obj.hulls))]
+    hand = hand_model(gripper, gripper.max_width, params)
+    spec = mujoco.MjSpec()
+    spec.modelname = "graspfactory"
+    spec.compiler.degree = False
+    spec.compiler.autolimits = True
+    spec.compiler.inertiafromgeom = mujoco.mjtInertiaFromGeom.mjINERTIAFROMGEOM_AUTO
+    opt = spec.option
+    opt.timestep = float(mj["dt"])
+    opt.gravity = [0.0, 0.0, -float(params["gravity"])]
+    opt.integrator = mujoco.mjtIntegrator.mjINT_IMPLICITFAST
+    opt.cone = getattr(mujoco.mjtCone, f"mjCONE_{str(mj['cone']).upper()}")
+    opt.impratio = float(mj["impratio"])
+    opt.solver = getattr(mujoco.mjtSolver, f"mjSOL_{str(mj['solver']).upper()}")
+    opt.iterations, opt.ls_iterations = int(mj["iterations"]), int(mj["ls_iterations"])
+    if not mj["multiccd"]:  # on by default in MuJoCo 4
+        opt.disableflags |= mujoco.mjtDisableBit.mjDSBL_MULTICCD
+    # every geom's and equality's contact softness
+    solref = [float(mj["solref_timeconst"]), 1.0]
+    for default in (spec.default.geom, spec.default.equality):
+        default.solref = solref
+        solimp = np.array(default.solimp)
+        solimp[:len(mj["solimp"])] = mj["solimp"]
+        default.solimp = solimp
+    # the hand: its geoms collide with the object only (contype 1, conaffinity 2); gravity is
+    # compensated on every hand body
+    bodies = {None: spec.worldbody}
+    types = {"prismatic": mujoco.mjtJoint.mjJNT_SLIDE, "revolute": mujoco.mjtJoint.mjJNT_HINGE}
+    for lk in hand.links:
+        j = lk.joint
+        body = bodies[lk.name] = bodies[lk.parent].add_body(
+            name=lk.name, pos=j.frame[:3, 3], quat=_quat(j.frame[:3, :3]), gravcomp=1.0, mass=lk.mass,
+            inertia=lk.inertia, ipos=[0.0, 0.0, 0.0], explicitinertial=True)
+        if j.type != "fixed":
+            joint = body.add_joint(name=lk.name, type=types[j.type], axis=[float(x) for x in j.axis])
+            if j.limits is None:
+                joint.limited = mujoco.mjtLimited.mjLIMITED_FALSE
+            else:
+                joint.limited, joint.range = mujoco.mjtLimited.mjLIMITED_TRUE, list(j.limits)
+            joint.armature = float(mj["hand_armature"]) if j.armature is None else j.armature
+        for b in lk.boxes:
+            geom = body.add_geom(type=mujoco.mjtGeom.mjGEOM_BOX, pos=b.center, size=b.half, contype=1, conaffinity=2)
+            if b.rotation is not None:
+                geom.quat = _quat(b.rotation)
+            _contact(geom, params)
+    # the object, its convex parts at uniform density; its free joint aligned with its inertial frame
+    body = spec.worldbody.add_body(name="object")
+    body.add_freejoint(name="object", align=mujoco.mjtAlignFree.mjALIGNFREE_TRUE)
+    body.add_site(name="object_frame")
     cube = np.array([[DUMMY_DISTANCE + x, y, z] for x in (-0.005, 0.005) for y in (-0.005, 0.005) for z in (-0.005, 0.005)])
-    for i in range(len(obj.hulls), len(obj.hulls) + int(dummy_parts)):
-        assets.append(f'<mesh name="part{i}" vertex="{_f(cube)}"/>')
-        obj_geoms.append(f'<geom type="mesh" mesh="part{i}" density="0" contype="2" conaffinity="1" '
-                         f'{_contact_attrs(params)}/>')
-    pads = ("left_finger", "right_finger") if kin["type"] == "prismatic" else ("left_pad", "right_pad")
-    if kin["type"] == "prismatic":
-        eq = '<joint joint1="right_finger" joint2="left_finger" polycoef="0 1 0 0 0"/>'
-        k, c = float(params["finger_stiffness"]), float(params["finger_damping"])
-    else:
-        eq = ('<joint joint1="left_pad" joint2="left_driver" polycoef="0 -1 0 0 0"/>'
-              '<joint joint1="right_pad" joint2="right_driver" polycoef="0 -1 0 0 0"/>'
-              '<joint joint1="right_driver" joint2="left_driver" polycoef="0 1 0 0 0"/>')
-        eq += "".join(f'<joint joint1="{side}_{name}" joint2="{side}_driver" polycoef="0 1 0 0 0"/>' for side, name in cranks)
-        r = bar_radius(gripper)
-        k, c = float(params["finger_stiffness"]) * r * r, float(params["finger_damping"]) * r * r
-    hk, hc = float(params["hand_stiffness"]), float(params["hand_damping"])
-    actuators = [f'<position joint="v_{n}" kp="{hk!r}" kv="{hc!r}"/>' for n in VIRTUAL]
-    actuators += [f'<position joint="{j}" kp="{k!r}" kv="{c!r}" forcelimited="true" forcerange="-1 1"/>' for j in fingers]
-    sensor = []
-    for side, p in zip(("left", "right"), pads):
-        sensor.append(f'<contact name="{side}" body1="{p}" body2="object" data="found force" reduce="netforce"/>')
-    sensor += ['<contact name="deepest" subtree1="palm" body2="object" data="found dist" reduce="mindist"/>',
-                '<framepos objtype="body" objname="palm"/>', '<framequat objtype="body" objname="palm"/>',
-                '<framepos objtype="site" objname="object_frame"/>', '<framequat objtype="site" objname="object_frame"/>',
-                '<subtreecom body="object"/>', '<subtreelinvel body="object"/>',
-                '<frameangvel objtype="body" objname="object"/>']
-    sensor += [f'<jointpos joint="{j}"/>' for j in fingers] + [f'<jointvel joint="{j}"/>' for j in fingers]
-    sensor = sensor if sensors else []
-    return f"""<mujoco model="graspfactory">
-  <compiler angle="radian" autolimits="true" inertiafromgeom="auto"/>
-  <option timestep="{float(mj['dt'])!r}" gravity="0 0 {-float(params['gravity'])!r}" integrator="implicitfast"
-          cone="{mj['cone']}" impratio="{float(mj['impratio'])!r}" solver="{mj['solver']}"
-          iterations="{int(mj['iterations'])}" ls_iterations="{int(mj['ls_iterations'])}">
-    <flag multiccd="{'enable' if mj['multiccd'] else 'disable'}"/>
-  </option>
-  <default><geom {solref}/><equality {solref}/></default>
-  <asset>{''.join(assets)}</asset>
-  <worldbody>
-    {''.join(body)}
-    <body name="object"><freejoint name="object" align="true"/><site name="object_frame"/>{''.join(obj_geoms)}</body>
-  </worldbody>
-  <equality>{eq}</equality>
-  <actuator>{''.join(actuators)}</actuator>
-  <sensor>{''.join(sensor)}</sensor>
-</mujoco>"""
+    parts = [(h, obj.density) for h in obj.hulls] + [(cube, 0.0)] * int(dummy_parts)
+    for i, (h, density) in enumerate(parts):
+        spec.add_mesh(name=f"part{i}", uservert=np.ravel(h).tolist())
+        geom = body.add_geom(type=mujoco.mjtGeom.mjGEOM_MESH, meshname=f"part{i}", density=float(density),
+                             contype=2, conaffinity=1)
+        _contact(geom, params)
+    # the couplings, in the order this model has always had them (pads, sides, then cranks: the
+    # constraints' order is part of the solver's arithmetic)
+    order = {"pad": 0, "sides": 1, "crank": 2}
+    for c in sorted(hand.couplings, key=lambda c: order[c.kind]):
+        eq = spec.add_equality(type=mujoco.mjtEq.mjEQ_JOINT, name1=c.joint, name2=c.follows)
+        data = np.array(eq.data)
+        data[:5] = [0.0, c.ratio, 0.0, 0.0, 0.0]  # polycoef: joint = ratio x follows
+        eq.data = data
+    # position actuators: the virtual joints', then the fingers' (the last two), whose force range
+    # each world sets from its trial
+    for drive in (hand.hand_drive, hand.finger_drive):
+        for name in drive.joints:
+            act = spec.add_actuator(trntype=mujoco.mjtTrn.mjTRN_JOINT, target=name)
+            act.set_to_position(kp=float(drive.stiffness), kv=float(drive.damping))
+            if drive.force_limit is not None:
+                act.forcelimited = mujoco.mjtLimited.mjLIMITED_TRUE
+                act.forcerange = [-float(drive.force_limit), float(drive.force_limit)]
+    if sensors:
+        fingers = hand.finger_drive.joints
+        body_, site, joint = mujoco.mjtObj.mjOBJ_BODY, mujoco.mjtObj.mjOBJ_SITE, mujoco.mjtObj.mjOBJ_JOINT
+        for side, p in zip(("left", "right"), hand.pads):
+            _contact_sensor(spec, side, body_, p, ("found", "force"), _NETFORCE)
+        _contact_sensor(spec, "deepest", mujoco.mjtObj.mjOBJ_XBODY, "palm", ("found", "dist"), _MINDIST)  # the palm's subtree
+        S = mujoco.mjtSensor
+        for t, ot, name in ((S.mjSENS_FRAMEPOS, body_, "palm"), (S.mjSENS_FRAMEQUAT, body_, "palm"),
+                            (S.mjSENS_FRAMEPOS, site, "object_frame"), (S.mjSENS_FRAMEQUAT, site, "object_frame"),
+                            (S.mjSENS_SUBTREECOM, body_, "object"), (S.mjSENS_SUBTREELINVEL, body_, "object"),
+                            (S.mjSENS_FRAMEANGVEL, body_, "object"),
+                            *((S.mjSENS_JOINTPOS, joint, j) for j in fingers), *((S.mjSENS_JOINTVEL, joint, j) for j in fingers)):
+            spec.add_sensor(type=t, objtype=ot, objname=name)
+    return spec
+
+
+def model_xml(obj: ObjectModel, gripper: Gripper, params: dict, sensors: bool = True, dummy_parts: int = 0) -> str:
+    """:func:`model_spec` as MJCF (for reading, or for a tool that wants XML)."""
+    return model_spec(obj, gripper, params, sensors, dummy_parts).to_xml()
 
 
 class Layout:
@@ -350,13 +339,11 @@ class Setup:
 def setup(obj: ObjectModel, gripper: Gripper, poses: np.ndarray, widths: np.ndarray, params: dict,
           trials: list | None = None, sensors: bool = True, dummy_parts: int = 0) -> Setup:
     """Compile the model and lay out every world's start (grasp i in ``trials[i]``); ``dummy_parts``:
-    :func:`model_xml`'s."""
-    import mujoco
-
+    :func:`model_spec`'s."""
     n = len(poses)
     trials = trials if trials is not None else [NOMINAL] * n
     try:
-        m = mujoco.MjModel.from_xml_string(model_xml(obj, gripper, params, sensors, dummy_parts))
+        m = model_spec(obj, gripper, params, sensors, dummy_parts).compile()
     except ValueError as e:
         raise EngineModelError(f"MuJoCo cannot compile the model: {' '.join(str(e).split())}") from e
     lay = Layout(m, gripper)
@@ -364,18 +351,10 @@ def setup(obj: ObjectModel, gripper: Gripper, poses: np.ndarray, widths: np.ndar
     qpos = np.tile(m.qpos0, (n, 1))
     start_q = np.zeros((n, 2))
     for i, w in enumerate(worlds):
-        if lay.four_bar:
-            qd = float(gripper.driver_angle(w.opened))
-            for side in ("left", "right"):
-                qpos[i, lay.qadr[f"{side}_driver"]] = qd
-                qpos[i, lay.qadr[f"{side}_pad"]] = -qd
-                for name in gripper.crank_names:
-                    qpos[i, lay.qadr[f"{side}_{name}"]] = qd
-            start_q[i] = qd
-        else:
-            for f in lay.fingers:
-                qpos[i, lay.qadr[f]] = 0.5 * w.opened
-            start_q[i] = 0.5 * w.opened
+        q = start_positions(gripper, w.opened)
+        for name, v in q.items():
+            qpos[i, lay.qadr[name]] = v
+        start_q[i] = [q[f] for f in lay.fingers]
         W_b = w.W_o @ np.linalg.inv(lay.body_from_object)  # the free joint's frame (at the centre of mass)
         qpos[i, lay.obj_qadr:lay.obj_qadr + 3] = W_b[:3, 3]
         qpos[i, lay.obj_qadr + 3:lay.obj_qadr + 7] = _quat(W_b[:3, :3])
@@ -394,13 +373,8 @@ def shown_links(gripper: Gripper, lay: Layout) -> tuple[list[str], list[list]]:
     of a fitted linkage) and each one's boxes, (half size, pose [x y z qw qx qy qz]) in its
     frame, as the SAPIEN engine's recordings give them."""
     unit = np.array([1.0, 0.0, 0.0, 0.0])
-    boxes = {"palm": [(np.asarray(b["size"], dtype=np.float64) / 2, np.concatenate([b["center"], unit]))
-                      for b in gripper.spec["palm"]]}
-    for side, sign in (("left", -1.0), ("right", 1.0)):
-        boxes[f"{side}_pad" if lay.four_bar else f"{side}_finger"] = [
-            (h, np.concatenate([c, unit])) for c, h in gripper.pad_link_boxes(sign)]
-        for name, _, bx in gripper.linkage(sign):
-            boxes[f"{side}_{name}"] = [(h, np.concatenate([c, _quat(R)])) for c, h, R in bx]
+    boxes = {name: [(b.half, np.concatenate([b.center, unit if b.rotation is None else _quat(b.rotation)])) for b in bx]
+             for name, bx in link_boxes(gripper).items()}
     return list(lay.shown), [boxes[n] for n in lay.shown]
 
 
@@ -414,7 +388,6 @@ def simulate_batch(obj: ObjectModel, gripper: Gripper, poses: np.ndarray, widths
     ``callback(batch, ids, records)`` gets them ((len(ids), check_every, ...) per item), with the
     ``mujoco.batch.Batch`` as it ran the chunk (its per-world model fields)."""
     import mujoco
-
     from mujoco.batch import SimulationError
 
     n = len(poses)

@@ -37,8 +37,9 @@ import sapien.physx as px
 from scipy.spatial.transform import Rotation
 
 from ...grippers import Gripper
-from ..protocol import (AXES, FREE_MARGIN, VIRTUAL, ObjectModel, Outcome, between_pads, closed_target,
-                        driver_torque_limit, free_flight_clear, hand_schedule, open_width,
+from ..hand import LINK_INERTIA, VIRTUAL_MASS, HandModel, hand_model
+from ..protocol import (FREE_MARGIN, VIRTUAL, ObjectModel, Outcome, between_pads, closed_target,
+                        free_flight_clear, hand_schedule, open_width,
                         part_density, per_gripper, slip_of, world_from_gripper_start)
 
 #: the collision group 2 bit every hand shape of a fitted linkage carries (no self-collision)
@@ -177,78 +178,55 @@ class Hand:
     links: dict  # name -> link component (for recording)
     kind: str
     reach: float = float("inf")  # m: no hand point is ever farther from the pivot (virtual x, y, z)
+    model: HandModel | None = None  # the description it was built from
 
 
-def _link(builder, parent, name, joint_type, axis_pose_parent, axis_pose_child, limits, mass=0.01):
+#: m (prismatic) or rad (revolute): PhysX's limits for a joint the description leaves unlimited
+#: (the virtual joints)
+FREE_LIMIT = 10.0
+#: N: PhysX's force limit for a drive the description leaves unlimited (the virtual joints)
+FREE_FORCE = 1e6
+#: a coupling's fixed tendon (SAPIEN's coupling): rest length, stiffness, damping
+TENDON = {"rest_length": 0.0, "stiffness": 1e5, "damping": 10.0}
+
+
+def _link(builder, parent, name, joint_type, axis_pose_parent, axis_pose_child, limits, mass=VIRTUAL_MASS,
+          inertia=LINK_INERTIA):
     lb = builder.create_link_builder(parent)
     lb.set_name(name)
     lb.set_joint_name(name)
     if joint_type != "root":
         lb.set_joint_properties(joint_type, limits, axis_pose_parent, axis_pose_child)
-    lb.set_mass_and_inertia(mass, sapien.Pose(), np.full(3, 1e-5))
+    lb.set_mass_and_inertia(mass, sapien.Pose(), np.asarray(inertia, dtype=np.float64))
     return lb
+
+
+def _joint_poses(joint) -> tuple[sapien.Pose, sapien.Pose]:
+    """A moving joint's frame in its parent and its child link: SAPIEN's joint axis is the frame's
+    x axis, at the child's origin (a translation from the parent's)."""
+    axis = axis_frame(joint.axis)
+    origin = joint.frame[:3, 3]
+    return (sapien.Pose(origin) * axis if origin.any() else axis), axis
 
 
 def build_hand(scene: sapien.Scene, gripper: Gripper, world_from_gripper: np.ndarray, width: float,
                params: dict) -> Hand:
-    """The hand at its start pose, fingers open to ``width``."""
+    """The hand (:func:`~..hand.hand_model`) at its start pose, fingers open to ``width``, the
+    palm (the gripper base) at ``world_from_gripper``."""
+    desc = hand_model(gripper, width, params)
     mat = px.PhysxMaterial(params["friction"], params["friction"], 0.0)
     builder = scene.create_articulation_builder()
-    root = _link(builder, None, "root", "root", None, None, None)
-    parent, virtual_links = root, []
-    big = 10.0
-    for name in VIRTUAL:
-        ap = axis_frame(AXES[name])
-        jt = "prismatic" if name in ("x", "y", "z") else "revolute"
-        parent = _link(builder, parent, f"v_{name}", jt, ap, ap, [[-big, big]])
-        virtual_links.append(parent)
-    # The palm: fixed to the last virtual link at the start pose of the gripper base.
-    palm = _link(builder, parent, "palm", "fixed", to_pose(world_from_gripper), sapien.Pose(), None,
-                 mass=float(gripper.spec["mass"]))
-    for b in gripper.spec["palm"]:
-        palm.add_box_collision(sapien.Pose(b["center"]), np.asarray(b["size"]) / 2, material=mat)
-    kin = gripper.spec["kinematics"]
-    finger_links, pad_names = [], []
-    half = 0.5 * width
-    for side, sign in (("left", -1.0), ("right", 1.0)):
-        if kin["type"] == "prismatic":
-            zc = kin["tcp_z"]
-            # joint frame at the gripper centre line, axis pointing outward along the closing axis
-            ap = sapien.Pose([0, 0, zc]) * axis_frame((sign, 0, 0))
-            f = _link(builder, palm, f"{side}_finger", "prismatic", ap, axis_frame((sign, 0, 0)),
-                      [[0.0, 0.5 * gripper.max_width]], mass=0.015)
-            # in the finger link frame (= gripper axes, origin on the pad's inner face centre)
-            _finger_boxes(f, gripper, sign, mat)
-            finger_links.append(f)
-            pad_names.append(f"{side}_finger")
+    built = {None: _link(builder, None, "root", "root", None, None, None)}  # the fixed base
+    for lk in desc.links:
+        j = lk.joint
+        if j.type == "fixed":  # the palm, where the caller places the gripper base
+            poses, limits = (to_pose(world_from_gripper), sapien.Pose()), None
         else:
-            r = 0.5 * np.hypot(kin["gap_cos"], kin["gap_sin"])
-            phi = np.arctan2(kin["gap_sin"], kin["gap_cos"])
-            xc = 0.5 * kin["gap_offset"]
-            zc = kin["tcp_z_open"] - 0.5 * kin["gap_sin"]
-            # driver: revolute about -y (right) / +y (left) so that q > 0 closes, at the arc centre
-            axis = (0, -sign, 0)
-            ap = sapien.Pose([sign * xc, 0, zc]) * axis_frame(axis)
-            d = _link(builder, palm, f"{side}_driver", "revolute", ap, axis_frame(axis),
-                      [[0.0, kin["q_max"]]], mass=0.02)
-            # pad link origin at the bar's end; at q = 0 the end is at angle phi from the x axis
-            end = np.array([sign * r * np.cos(phi), 0.0, r * np.sin(phi)])
-            p = _link(builder, d, f"{side}_pad", "revolute", sapien.Pose(end) * axis_frame(axis),
-                      axis_frame(axis), [[-kin["q_max"], 0.0]], mass=0.03)
-            _finger_boxes(p, gripper, sign, mat)
-            for name, joint, boxes in gripper.linkage(sign):
-                # a real crank, turning by q about its own joint in the palm (coupled to the
-                # driver below). The driver stays at the arc's centre, so that the pad's contact
-                # forces act at its own joint and its tendon carries no lever: with the driver at
-                # the outer knuckle's joint, the pad 41 mm from the crank's end tilted on the
-                # tendon's give and pressed 6-13 times the grip force (a face grasp on a box)
-                lk = _link(builder, palm, f"{side}_{name}", "revolute", sapien.Pose(joint) * axis_frame(axis),
-                           axis_frame(axis), [[0.0, kin["q_max"]]], mass=0.02)
-                for c, h, R in boxes:
-                    lk.add_box_collision(to_pose(_frame(R, c)), h, material=mat)
-            finger_links.append(d)
-            finger_links.append(p)
-            pad_names.append(f"{side}_pad")
+            poses, limits = _joint_poses(j), [list(j.limits) if j.limits is not None else [-FREE_LIMIT, FREE_LIMIT]]
+        b = built[lk.name] = _link(builder, built[lk.parent], lk.name, j.type, *poses, limits, lk.mass, lk.inertia)
+        for box in lk.boxes:
+            pose = sapien.Pose(box.center) if box.rotation is None else to_pose(_frame(box.rotation, box.center))
+            b.add_box_collision(pose, box.half, material=mat)
     art_entities = builder.build_entities(fix_root_link=True)
     for e in art_entities:
         scene.add_entity(e)
@@ -262,7 +240,7 @@ def build_hand(scene: sapien.Scene, gripper: Gripper, world_from_gripper: np.nda
         if lk.name.startswith(("left", "right")):  # the fingers (pads and finger boxes)
             for shape in lk.get_collision_shapes():
                 _torsional_patch(shape, params)
-        if gripper.links is not None:
+        if desc.overlapping:
             # a linkage's links overlap at their pins: the hand's shapes never touch each other
             # (SAPIEN drops a pair whose groups 2 share a bit and whose groups 3 are equal; the
             # object's group 2 is 0, so it still touches every one of them)
@@ -271,73 +249,42 @@ def build_hand(scene: sapien.Scene, gripper: Gripper, world_from_gripper: np.nda
                 shape.set_collision_groups([g[0], g[1], g[2] | HAND_GROUP, g[3]])
     joints = {j.name: j for j in art.joints}
     virtual = {n: joints[f"v_{n}"] for n in VIRTUAL}
+    for drive in (desc.hand_drive, desc.finger_drive):
+        limit = FREE_FORCE if drive.force_limit is None else drive.force_limit
+        for name in drive.joints:
+            joints[name].set_drive_properties(drive.stiffness, drive.damping, limit, "force")
     for j in virtual.values():
-        j.set_drive_properties(params["hand_stiffness"], params["hand_damping"], 1e6, "force")
         j.set_drive_target(0.0)
-    force = float(gripper.spec["closing_force"])
-    if kin["type"] == "prismatic":
-        lf, rf = joints["left_finger"], joints["right_finger"]
-        for j in (lf, rf):
-            j.set_drive_properties(params["finger_stiffness"], params["finger_damping"], force, "force")
-            j.set_armature(np.array([params["finger_armature"]], dtype=np.float32))
-        art.create_fixed_tendon([links["palm"], links["left_finger"], links["right_finger"]], [0, -1, 1], [0, -1, 1],
-                                rest_length=0.0, stiffness=1e5, damping=10.0)
-        q = np.zeros(art.dof)
-        names = [j.name for j in art.active_joints]
-        q[names.index("left_finger")] = q[names.index("right_finger")] = half
-        fingers = [lf, rf]
-    else:
-        qd = float(gripper.driver_angle(width))
-        torque = driver_torque_limit(gripper, width)
-        for side in ("left", "right"):
-            joints[f"{side}_driver"].set_drive_properties(params["finger_stiffness"] * r * r, params["finger_damping"] * r * r,
-                                                          torque, "force")
-            for part in ("driver", "pad"):
-                joints[f"{side}_{part}"].set_armature(np.array([params["finger_armature"] * r * r], dtype=np.float32))
-            art.create_fixed_tendon([links["palm"], links[f"{side}_driver"], links[f"{side}_pad"]], [0, 1, 1],
-                                    [0, 1, 1], rest_length=0.0, stiffness=1e5, damping=10.0)
-            for name in gripper.crank_names:  # the real cranks turn with the driver
-                joints[f"{side}_{name}"].set_armature(np.array([params["finger_armature"] * r * r], dtype=np.float32))
-                art.create_fixed_tendon([links["palm"], links[f"{side}_driver"], links[f"{side}_{name}"]], [0, -1, 1],
-                                        [0, -1, 1], rest_length=0.0, stiffness=1e5, damping=10.0)
-        art.create_fixed_tendon([links["palm"], links["left_driver"], links["right_driver"]], [0, -1, 1], [0, -1, 1],
-                                rest_length=0.0, stiffness=1e5, damping=10.0)
-        q = np.zeros(art.dof)
-        names = [j.name for j in art.active_joints]
-        for side in ("left", "right"):
-            q[names.index(f"{side}_driver")] = qd
-            q[names.index(f"{side}_pad")] = -qd
-            for name in gripper.crank_names:
-                q[names.index(f"{side}_{name}")] = qd
-        fingers = [joints["left_driver"], joints["right_driver"]]
+    for lk in desc.links:
+        if lk.joint.armature is not None:
+            joints[lk.name].set_armature(np.array([lk.joint.armature], dtype=np.float32))
+    for c in desc.couplings:  # c.joint = c.ratio x c.follows, through the palm
+        art.create_fixed_tendon([links["palm"], links[c.follows], links[c.joint]], [0, -c.ratio, 1],
+                                [0, -1.0 / c.ratio, 1], **TENDON)
+    q = np.zeros(art.dof)
+    names = [j.name for j in art.active_joints]
+    for name, v in desc.start.items():
+        q[names.index(name)] = v
+    fingers = [joints[n] for n in desc.finger_drive.joints]
     art.set_qpos(q)
     for j in fingers:
         j.set_drive_target(float(q[names.index(j.name)]))
     # The hand is rigid about its pivot but for the fingers, whose points move by at most their
-    # travel: a prismatic finger within its stroke, half the maximum width; a 2F-85 pad translates
-    # (it keeps its orientation) along an arc of radius r, so by at most its chord, 2 r.
-    travel = 0.5 * gripper.max_width if kin["type"] == "prismatic" else 2.0 * r
+    # travel (:attr:`~..hand.HandModel.travel`)
+    travel = desc.travel
     reach = 0.0
-    cranks = {f"{side}_{name}" for side in ("left", "right") for name in gripper.crank_names}
     for name, lk in links.items():
         for sh in lk.get_collision_shapes():
             T = to_matrix(lk.entity_pose * sh.local_pose)
             corners = np.array([[sx, sy, sz] for sx in (-1, 1) for sy in (-1, 1) for sz in (-1, 1)]) * sh.half_size
             pts = corners @ T[:3, :3].T + T[:3, 3]
-            if name in cranks:  # turns about its joint (the link's origin)
+            if name in desc.cranks:  # turns about its joint (the link's origin)
                 o = to_matrix(lk.entity_pose)[:3, 3]
                 d = np.linalg.norm(o) + np.linalg.norm(pts - o, axis=1).max()
             else:
                 d = np.linalg.norm(pts, axis=1).max() + (0.0 if name == "palm" else travel)
             reach = max(reach, d)
-    return Hand(art, virtual, fingers, [links[n] for n in pad_names], links, kin["type"], float(reach))
-
-
-def _finger_boxes(link_builder, gripper: Gripper, sign: float, mat):
-    """The boxes that move with a pad (:meth:`~...grippers.Gripper.pad_link_boxes`) on its link,
-    whose origin is the pad's inner face centre."""
-    for centre, half in gripper.pad_link_boxes(sign):
-        link_builder.add_box_collision(sapien.Pose(centre), half, material=mat)
+    return Hand(art, virtual, fingers, [links[n] for n in desc.pads], links, desc.kind, float(reach), desc)
 
 
 def _frame(R: np.ndarray, c: np.ndarray) -> np.ndarray:

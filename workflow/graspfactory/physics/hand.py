@@ -1,0 +1,221 @@
+"""The simulated hand of a gripper, engine-neutral: what every engine builds from ``gripper.yaml``
+(SAPIEN's articulation, MuJoCo's model), written once.
+
+The hand is a chain from the world (a fixed base): six virtual joints (prismatic x, y, z, then
+revolute yaw, roll, pitch about the world axes through the start TCP, :data:`~.protocol.VIRTUAL`)
+carry the palm, fixed to the last of them at the gripper base's start pose; the fingers hang from
+the palm. No hand link feels gravity (the drives need not hold it up), and the hand's shapes
+collide with the object only.
+
+- Prismatic hand (Panda): one prismatic joint per finger, along the closing axis (outward), its
+  link's origin the pad's inner face centre; the right finger is coupled to the left.
+- Four-bar hand (2F-85): per side a revolute driver at the knuckle (the centre of the pad's arc,
+  ``q > 0`` closes) and a revolute pad joint at the bar's end, coupled pad = -driver, so that the
+  pad stays parallel while it moves on the arc and rises as it closes; the right driver is coupled
+  to the left. The drivers' torque limit is the grip force times the bar's lever at the opening
+  the hand starts at (:func:`~.protocol.driver_torque_limit`). Where the spec fits the linkage to
+  its real link meshes (``links``), the real cranks (the 2F-85's outer knuckle with its outer
+  finger, and its inner knuckle) are links of their own on the palm, each turning about its own
+  joint, coupled to its driver's angle; the hand's shapes never touch each other then (they
+  overlap at the pins). Left out: the underactuated adaptive wrap (the proximal phalanx touching
+  first and the fingertip curling in); only the parallel pinch is modelled.
+
+:func:`hand_model` builds the description for a gripper and the opening the hand starts at.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from ..grippers import Gripper
+from .protocol import AXES, VIRTUAL, bar_radius, finger_force_limit, world_from_gripper_start
+
+#: kg of a virtual link (and of SAPIEN's fixed base)
+VIRTUAL_MASS = 0.01
+#: kg m^2: every hand link's principal moments of inertia, about its origin
+LINK_INERTIA = (1e-5, 1e-5, 1e-5)
+#: kg of a prismatic finger (Panda)
+FINGER_MASS = 0.015
+#: kg of a four-bar driver (2F-85), its pad, and each real crank of a fitted linkage
+DRIVER_MASS, PAD_MASS, CRANK_MASS = 0.02, 0.03, 0.02
+
+
+@dataclass(frozen=True)
+class Box:
+    """A collision box in its link's frame: centre, half size, and its axes (the columns of
+    ``rotation``; None: the link's axes)."""
+
+    center: np.ndarray
+    half: np.ndarray
+    rotation: np.ndarray | None = None
+
+
+@dataclass(frozen=True)
+class Joint:
+    """A link's joint to its parent: ``type`` "prismatic", "revolute" or "fixed"; ``frame``, the
+    child link's frame at q = 0 in the parent's (a translation for a moving joint; the palm's is
+    the gripper base's start pose); ``axis``, in both frames; ``limits`` (lo, hi), None for none;
+    ``armature`` (kg or kg m^2), None where the engine's own setting applies (the virtual joints:
+    MuJoCo's ``evaluate.mujoco.hand_armature``, none in PhysX)."""
+
+    type: str
+    frame: np.ndarray
+    axis: tuple | None = None
+    limits: tuple | None = None
+    armature: float | None = None
+
+
+@dataclass(frozen=True)
+class Link:
+    name: str
+    parent: str | None  # None: the fixed base (the world)
+    mass: float
+    inertia: tuple  # principal moments about the link's origin, along its axes
+    joint: Joint
+    boxes: tuple = ()
+
+
+@dataclass(frozen=True)
+class Drive:
+    """Position drives on ``joints``: stiffness, damping, force (N) or torque (N m) limit, None
+    for none."""
+
+    joints: tuple
+    stiffness: float
+    damping: float
+    force_limit: float | None
+
+
+@dataclass(frozen=True)
+class Coupling:
+    """``joint``'s position = ``ratio`` x ``follows``'s; ``kind``: "pad" (a four-bar pad to its
+    driver), "crank" (a real crank to its driver) or "sides" (right to left)."""
+
+    joint: str
+    follows: str
+    ratio: float
+    kind: str
+
+
+@dataclass(frozen=True)
+class HandModel:
+    kind: str  # the kinematics' type: "prismatic" or "four_bar"
+    links: tuple  # Link, parents before children
+    hand_drive: Drive  # the virtual joints
+    finger_drive: Drive  # the joints driven to close
+    couplings: tuple  # Coupling
+    pads: tuple  # (left, right): the links whose contacts are the pads'
+    cranks: tuple  # the real cranks of a fitted linkage, with their side
+    start: dict  # joint -> position at the opening the hand starts at
+    overlapping: bool  # the links overlap at their pins: the hand's shapes must never touch each other
+    travel: float  # m: no finger point moves farther than this from where it is with the hand shut
+
+    def link(self, name: str) -> Link:
+        return next(lk for lk in self.links if lk.name == name)
+
+    @property
+    def mass(self) -> float:
+        """kg: every link's mass together."""
+        return float(sum(lk.mass for lk in self.links))
+
+
+def _at(c) -> np.ndarray:
+    T = np.eye(4)
+    T[:3, 3] = c
+    return T
+
+
+def start_positions(gripper: Gripper, width: float) -> dict:
+    """The finger joints' positions with the hand open to ``width``: half of it per prismatic
+    finger; the four-bar's driver angle on each driver and real crank, its negative on each pad."""
+    if gripper.spec["kinematics"]["type"] == "prismatic":
+        return {"left_finger": 0.5 * width, "right_finger": 0.5 * width}
+    qd = float(gripper.driver_angle(width))
+    q = {}
+    for side in ("left", "right"):
+        q[f"{side}_driver"], q[f"{side}_pad"] = qd, -qd
+        for name in gripper.crank_names:
+            q[f"{side}_{name}"] = qd
+    return q
+
+
+def link_boxes(gripper: Gripper) -> dict:
+    """Each link's collision boxes (link name -> tuple of :class:`Box`), in its frame: the palm's
+    (``palm`` in the spec); the boxes that move with a pad, on the pad's link, whose origin is the
+    pad's inner face centre (:meth:`~...grippers.Gripper.pad_link_boxes`); each real crank's, at
+    q = 0 (:meth:`~...grippers.Gripper.linkage`)."""
+    pad = "finger" if gripper.spec["kinematics"]["type"] == "prismatic" else "pad"
+    boxes = {"palm": tuple(Box(np.asarray(b["center"], dtype=np.float64), np.asarray(b["size"]) / 2)
+                           for b in gripper.spec["palm"])}
+    for side, sign in (("left", -1.0), ("right", 1.0)):
+        boxes[f"{side}_{pad}"] = tuple(Box(c, h) for c, h in gripper.pad_link_boxes(sign))
+        for name, _, bx in gripper.linkage(sign):
+            boxes[f"{side}_{name}"] = tuple(Box(c, h, R) for c, h, R in bx)
+    return boxes
+
+
+def hand_model(gripper: Gripper, width: float, params: dict) -> HandModel:
+    """The hand of ``gripper`` open to ``width`` (m), with the evaluate ``params``' drives and
+    armature; the palm at the gripper base's start pose for that opening
+    (:func:`~.protocol.world_from_gripper_start`)."""
+    kin = gripper.spec["kinematics"]
+    links, parent = [], None
+    for name in VIRTUAL:
+        jt = "prismatic" if name in ("x", "y", "z") else "revolute"
+        links.append(Link(f"v_{name}", parent, VIRTUAL_MASS, LINK_INERTIA, Joint(jt, np.eye(4), AXES[name])))
+        parent = f"v_{name}"
+    boxes = link_boxes(gripper)
+    links.append(Link("palm", parent, float(gripper.spec["mass"]), LINK_INERTIA,
+                      Joint("fixed", world_from_gripper_start(gripper, width)), boxes["palm"]))
+    arm = float(params["finger_armature"])
+    couplings, cranks = [], []
+    for side, sign in (("left", -1.0), ("right", 1.0)):
+        if kin["type"] == "prismatic":
+            # joint frame at the gripper centre line, axis pointing outward along the closing axis
+            links.append(Link(f"{side}_finger", "palm", FINGER_MASS, LINK_INERTIA,
+                              Joint("prismatic", _at([0, 0, kin["tcp_z"]]), (sign, 0, 0), (0.0, 0.5 * gripper.max_width), arm),
+                              boxes[f"{side}_finger"]))
+            continue
+        r = bar_radius(gripper)
+        phi = np.arctan2(kin["gap_sin"], kin["gap_cos"])
+        xc, zc = 0.5 * kin["gap_offset"], kin["tcp_z_open"] - 0.5 * kin["gap_sin"]
+        # driver: revolute about -y (right) / +y (left) so that q > 0 closes, at the arc centre
+        axis = (0, -sign, 0)
+        links.append(Link(f"{side}_driver", "palm", DRIVER_MASS, LINK_INERTIA,
+                          Joint("revolute", _at([sign * xc, 0, zc]), axis, (0.0, kin["q_max"]), arm * r * r)))
+        # pad link origin at the bar's end; at q = 0 the end is at angle phi from the x axis
+        end = [sign * r * np.cos(phi), 0.0, r * np.sin(phi)]
+        links.append(Link(f"{side}_pad", f"{side}_driver", PAD_MASS, LINK_INERTIA,
+                          Joint("revolute", _at(end), axis, (-kin["q_max"], 0.0), arm * r * r), boxes[f"{side}_pad"]))
+        couplings.append(Coupling(f"{side}_pad", f"{side}_driver", -1.0, "pad"))
+        for name, joint, _ in gripper.linkage(sign):
+            # a real crank, turning by q about its own joint in the palm (coupled to the driver).
+            # The driver stays at the arc's centre, so that the pad's contact forces act at its own
+            # joint and its coupling carries no lever: with the driver at the outer knuckle's
+            # joint, the pad 41 mm from the crank's end tilted on the coupling's give (SAPIEN's
+            # tendon) and pressed 6-13 times the grip force (a face grasp on a box)
+            links.append(Link(f"{side}_{name}", "palm", CRANK_MASS, LINK_INERTIA,
+                              Joint("revolute", _at(joint), axis, (0.0, kin["q_max"]), arm * r * r),
+                              boxes[f"{side}_{name}"]))
+            couplings.append(Coupling(f"{side}_{name}", f"{side}_driver", 1.0, "crank"))
+            cranks.append(f"{side}_{name}")
+    if kin["type"] == "prismatic":
+        fingers, pads = ("left_finger", "right_finger"), ("left_finger", "right_finger")
+        k, c = params["finger_stiffness"], params["finger_damping"]
+        couplings.append(Coupling("right_finger", "left_finger", 1.0, "sides"))
+    else:
+        fingers, pads = ("left_driver", "right_driver"), ("left_pad", "right_pad")
+        # a driver's gains act on its angle: the finger gains at the bar's radius
+        k, c = params["finger_stiffness"] * r * r, params["finger_damping"] * r * r
+        couplings.append(Coupling("right_driver", "left_driver", 1.0, "sides"))
+    return HandModel(
+        kind=kin["type"], links=tuple(links),
+        hand_drive=Drive(tuple(f"v_{n}" for n in VIRTUAL), params["hand_stiffness"], params["hand_damping"], None),
+        finger_drive=Drive(fingers, k, c, finger_force_limit(gripper, width)),
+        couplings=tuple(couplings), pads=pads, cranks=tuple(cranks), start=start_positions(gripper, width),
+        overlapping=gripper.links is not None,
+        # a prismatic finger moves within its stroke, half the maximum width; a 2F-85 pad
+        # translates (it keeps its orientation) along an arc of radius r, so by at most its chord
+        travel=0.5 * gripper.max_width if kin["type"] == "prismatic" else 2.0 * bar_radius(gripper))
