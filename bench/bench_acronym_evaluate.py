@@ -334,11 +334,9 @@ def main():
         if args.analyse_only is None:
             with h5py.File(h5, "r") as f:
                 mesh = ACRONYM / f["object/file"][()].decode()
-            ns = argparse.Namespace(grasps=str(h5), mesh=str(mesh), gripper=str(gripper_dir), out=str(store), units=None,
-                                    config=config, mass=None, density=None, friction=args.friction,
-                                    limit=args.limit, threads=args.threads)
             t = time.perf_counter()
-            s = evaluate_external(ns)
+            s = evaluate_external(grasps=h5, mesh=mesh, gripper=gripper_dir, out=store, config=config,
+                                  friction=args.friction, limit=args.limit, threads=args.threads)
             dt = time.perf_counter() - t
             ref = s["against_reference"]
             rows.append({"object": name, "grasps": s["evaluated"], "ours_success": s["success_rate"],

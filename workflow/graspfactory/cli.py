@@ -225,12 +225,15 @@ def _dispatch(args) -> int:
     if c == "audit":
         from .physics.audit import audit
 
-        ok = audit(args.eval, args.grasp, args.gripper, args.out, args.view, args.mesh, args.trial)
-        return 0 if ok else 1
+        result = audit(args.eval, args.grasp, args.gripper, args.out, args.view, args.mesh, args.trial)
+        print(result.message)
+        return 0 if result.same else 1
     if c == "evaluate-grasps":
         from .physics.external import evaluate_external
 
-        summary = evaluate_external(args)  # an InputError (the file, its widths, the units) ends in main()
+        summary = evaluate_external(grasps=args.grasps, mesh=args.mesh, gripper=args.gripper, out=args.out,
+                                    units=args.units, config=args.config, mass=args.mass, density=args.density,
+                                    friction=args.friction, limit=args.limit, threads=args.threads)
         print(json.dumps(summary, indent=1))
         return 0
     if c == "report":

@@ -3,11 +3,13 @@
 from __future__ import annotations
 
 import logging
+from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
 
-from ..grippers import load_gripper
+from ..errors import InputError
+from ..grippers import builtin_gripper_root, load_gripper
 from ..store import read_arrays, read_meta, store_digest
 from .labels import FAILURES
 from .record import Recorder
@@ -16,7 +18,22 @@ from .robust import NOMINAL, Trial
 from .stages import TRIAL_FIGURES, evaluate_grasps, object_model, support_starts
 
 log = logging.getLogger("graspfactory")
-REPO = Path(__file__).resolve().parents[3]
+
+
+@dataclass(frozen=True)
+class AuditResult:
+    """What an audit found: ``same`` (true, and the result is truthy, when the trial's stored
+    outcome is reproduced), the stored and the re-simulated outcome, the recording written, and
+    a one-line ``message`` saying so."""
+
+    same: bool
+    stored: dict
+    again: dict
+    recording: str
+    message: str
+
+    def __bool__(self) -> bool:
+        return self.same
 
 
 def sibling_inputs(eval_store: Path, object_id: str) -> tuple[Path, Path]:
@@ -32,7 +49,7 @@ def _external_model(store: Path, meta: dict, mesh_path: str | None):
     src = meta["source"]
     mesh_path = mesh_path or src["mesh"]
     if not Path(mesh_path).exists():
-        raise SystemExit(f"{store}: its mesh {mesh_path!r} is not there (run from where evaluate-grasps ran, "
+        raise InputError(f"{store}: its mesh {mesh_path!r} is not there (run from where evaluate-grasps ran, "
                          "or give --mesh)")
     if store_digest(mesh_path) != meta["inputs"]["mesh"]:
         log.warning("audit: mesh (%s) changed since the evaluation; the label may not reproduce", mesh_path)
@@ -45,11 +62,11 @@ def stored_trial(a: dict, grasp: int, trial: int) -> Trial:
     robust label hold the nominal trial only)."""
     if "trial_success" not in a:
         if trial:
-            raise SystemExit(f"this store has the nominal trial only (no trial {trial})")
+            raise InputError(f"this store has the nominal trial only (no trial {trial})")
         return NOMINAL
     k = a["trial_success"].shape[1]
     if not 0 <= trial < k:
-        raise SystemExit(f"trial {trial} out of range (0..{k - 1})")
+        raise InputError(f"trial {trial} out of range (0..{k - 1})")
     return Trial(float(a["trial_friction_scale"][grasp, trial]), float(a["trial_mass_scale"][grasp, trial]),
                  float(a["trial_force_scale"][grasp, trial]), tuple(float(v) for v in a["trial_translation"][grasp, trial]),
                  tuple(float(v) for v in a["trial_rotation"][grasp, trial]))
@@ -59,7 +76,7 @@ def stored_trials(a: dict, n: int | None = None) -> tuple[np.ndarray, np.ndarray
     """Every stored trial of the first ``n`` grasps (all without), grasp by grasp, the nominal
     trial first: their poses, widths and :class:`Trial` s, as an engine's batch takes them."""
     if "support" in a:
-        raise ValueError("this store's grasps stood on a table (evaluate-grasps' support): its trials start where "
+        raise InputError("this store's grasps stood on a table (evaluate-grasps' support): its trials start where "
                          "stages.support_starts puts them, which this batch does not yet apply")
     n = len(a["width"]) if n is None else int(n)
     k = a["trial_success"].shape[1] if "trial_success" in a else 1
@@ -68,9 +85,12 @@ def stored_trials(a: dict, n: int | None = None) -> tuple[np.ndarray, np.ndarray
 
 
 def audit(eval_path: str, grasp: int, gripper_dir: str | None = None, out: str | None = None,
-          view: bool = False, mesh: str | None = None, trial: int = 0) -> bool:
-    """Re-simulate trial ``trial`` (0: the nominal one) of row ``grasp`` of an eval store; True
-    when that trial's stored outcome is reproduced.
+          view: bool = False, mesh: str | None = None, trial: int = 0) -> AuditResult:
+    """Re-simulate trial ``trial`` (0: the nominal one) of row ``grasp`` of an eval store and write
+    its recording (``out``; default beside the store); the result is truthy when that trial's
+    stored outcome is reproduced. ``gripper_dir``: the gripper's folder (default: the built-in
+    gripper the store names). Raises :class:`~graspfactory.errors.InputError` when the store
+    cannot be audited (a rejected object, a grasp or trial out of range, its mesh not found).
 
     The store is the workflow's (``results/grasps/<gripper>/<object>/eval.zarr``, whose object
     stores lie beside it) or one written by ``evaluate-grasps`` (its object is rebuilt from the
@@ -79,16 +99,16 @@ def audit(eval_path: str, grasp: int, gripper_dir: str | None = None, out: str |
     store = Path(eval_path)
     meta = read_meta(store)
     if meta["status"] != "ok":
-        raise SystemExit(f"{store}: object {meta['object_id']!r} was rejected by {meta['rejected_by']}: {meta['reason']}")
+        raise InputError(f"{store}: object {meta['object_id']!r} was rejected by {meta['rejected_by']}: {meta['reason']}")
     params = meta["params"]
-    gripper = load_gripper(gripper_dir or REPO / "data" / "grippers" / meta["gripper"])
+    gripper = load_gripper(gripper_dir or builtin_gripper_root() / meta["gripper"])
     a = read_arrays(store)
     if not 0 <= grasp < len(a["success"]):
-        raise SystemExit(f"{store}: grasp {grasp} out of range (0..{len(a['success']) - 1})")
+        raise InputError(f"{store}: grasp {grasp} out of range (0..{len(a['success']) - 1})")
     if "source" in meta:
         obj = _external_model(store, meta, mesh)
     elif "convex" not in meta["inputs"]:
-        raise SystemExit(f"{store}: written by an evaluate-grasps that did not yet record its mesh; "
+        raise InputError(f"{store}: written by an evaluate-grasps that did not yet record its mesh; "
                          "evaluate the grasps again to audit them")
     else:
         convex, mesh_store = sibling_inputs(store, meta["object_id"])
@@ -123,11 +143,11 @@ def audit(eval_path: str, grasp: int, gripper_dir: str | None = None, out: str |
     if "success_probability" in a:
         robust = (f" (the grasp: p = {float(a['success_probability'][grasp]):.2f} over {a['trial_success'].shape[1]} "
                   f"trials, label {'success' if a['success'][grasp] else FAILURES[int(a['failure'][grasp])]})")
-    print(f"{meta['object_id']} / {meta['gripper']} grasp {grasp} trial {trial}{robust}: stored {stored}, "
-          f"re-simulated {again}: {'reproduced' if same else 'DIFFERENT'}; recording {out}")
+    message = (f"{meta['object_id']} / {meta['gripper']} grasp {grasp} trial {trial}{robust}: stored {stored}, "
+               f"re-simulated {again}: {'reproduced' if same else 'DIFFERENT'}; recording {out}")
     if view:
         import rerun as rr
 
         rr.init("graspfactory-audit", spawn=True)
         rr.log_file_from_path(out)
-    return same
+    return AuditResult(same, stored, again, str(out), message)

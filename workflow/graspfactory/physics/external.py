@@ -22,7 +22,7 @@ import numpy as np
 from .. import seeds
 from ..config import load_config
 from ..errors import InputError
-from ..grippers import load_gripper
+from ..grippers import find_gripper, load_gripper
 from ..mesh.repair import repair
 from ..objects import SELF_DESCRIBING, load_mesh_file, metres_per_unit
 from ..store import Array, provenance, store_digest, write_store
@@ -144,30 +144,42 @@ def against_reference(ours: np.ndarray, ref: np.ndarray) -> dict:
                           "ours_failure_ref_success": fn}}
 
 
-def evaluate_external(args) -> dict:
-    cfg = load_config(args.config) if args.config else load_config()
-    gripper = load_gripper(args.gripper)
-    g = read_grasp_file(args.grasps, gripper.max_width)
-    scale = mesh_scale(args.units, g, args.mesh)
-    object_id = Path(args.mesh).stem
-    repaired, hulls = external_mesh(args.mesh, scale, cfg["repair"], cfg["decompose"], cfg["seed"])
+def evaluate_external(*, grasps: str | Path, mesh: str | Path, gripper: str | Path, out: str | Path,
+                      units: str | None = None, config: str | Path | None = None, mass: float | None = None,
+                      density: float | None = None, friction: float | None = None, limit: int | None = None,
+                      threads: int = 1) -> dict:
+    """Evaluate the grasps of a grasp file (see the module) on a mesh with our protocol and write
+    them as an eval store at ``out``; returns the summary (the store's record).
+
+    ``gripper``: a gripper folder or a built-in gripper's name. ``units``: the mesh's (m, cm, mm,
+    in, metres per unit, or auto for STEP/glTF; see :func:`mesh_scale`). ``config``: a config file
+    (its evaluate, repair and decompose sections and seed; default: the defaults). ``mass``,
+    ``density``, ``friction`` override the config (and an ACRONYM file's object settings);
+    ``limit``: only the first N grasps; ``threads``: worker processes. Raises
+    :class:`~graspfactory.errors.InputError` for a file, width or unit that cannot be used.
+    """
+    cfg = load_config(config) if config else load_config()
+    gripper = load_gripper(find_gripper(gripper))
+    g = read_grasp_file(grasps, gripper.max_width)
+    scale = mesh_scale(units, g, mesh)
+    object_id = Path(mesh).stem
+    repaired, hulls = external_mesh(mesh, scale, cfg["repair"], cfg["decompose"], cfg["seed"])
     params = dict(cfg["evaluate"])
-    if args.friction is not None:
-        params["friction"] = args.friction
+    if friction is not None:
+        params["friction"] = friction
     elif "friction" in g:
         params["friction"] = g["friction"]
-    density = args.density if args.density is not None else g.get("density")
-    if args.mass is not None:
-        params["mass"] = args.mass
+    density = density if density is not None else g.get("density")
+    if mass is not None:
+        params["mass"] = mass
     elif density is not None:
         params["mass"], params["density"] = None, density
     obj = external_object(repaired, hulls, params)
-    mass = obj.mass
-    n = len(g["poses"]) if args.limit is None else min(args.limit, len(g["poses"]))
+    n = len(g["poses"]) if limit is None else min(limit, len(g["poses"]))
     # each grasp's trials are seeded by its row in the grasp file (and the mesh's name)
     support = g["support"][:n] if "support" in g else None
     trials = trials_for(params, cfg["seed"], object_id, gripper.name, range(n))
-    labels = evaluate_robust(obj, gripper, g["poses"][:n], g["widths"][:n], params, trials, args.threads,
+    labels = evaluate_robust(obj, gripper, g["poses"][:n], g["widths"][:n], params, trials, threads,
                              support=support)
     arrays = robust_arrays(labels, params, protocol_for(params, gripper))
     arrays["object_from_gripper"] = Array(g["poses"][:n], ("grasp", "row", "col"), "m")
@@ -180,18 +192,18 @@ def evaluate_external(args) -> dict:
         st = support_starts(obj, gripper, g["poses"][:n], g["widths"][:n], params, trials, support)
         summary["support"] = {"trials_moved": int((st.shift > 0).sum()), "trials_blocked": int(st.blocked.sum()),
                               "trials": int(len(st.shift))}
-    summary.update({"mass_kg": float(mass), "friction": params["friction"]})
+    summary.update({"mass_kg": float(obj.mass), "friction": params["friction"]})
     if "reference_success" in g:
         ref = g["reference_success"][:n]
         summary["against_reference"] = against_reference(arrays["success"].data, ref)
         summary["nominal_against_reference"] = against_reference(arrays["nominal_success"].data, ref)
         arrays["reference_success"] = Array(ref, ("grasp",))
     meta = provenance(stage="evaluate", object_id=object_id, params=params, gripper=gripper.name,
-                      inputs={"grasps": store_digest(args.grasps), "mesh": store_digest(args.mesh),
+                      inputs={"grasps": store_digest(grasps), "mesh": store_digest(mesh),
                               "gripper": store_digest(gripper.path)}, record=summary, seed=cfg["seed"])
     # what `audit` needs to rebuild the object (the poses and widths are in the store); the mesh
     # path as given, so that the same inputs give the same bytes wherever the command runs
-    meta["source"] = {"mesh": str(args.mesh), "scale": float(scale), "repair": cfg["repair"],
+    meta["source"] = {"mesh": str(mesh), "scale": float(scale), "repair": cfg["repair"],
                       "decompose": cfg["decompose"]}
-    write_store(args.out, arrays, meta)
+    write_store(out, arrays, meta)
     return summary
