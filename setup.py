@@ -3,7 +3,7 @@
 Their one source is ``data/grippers/<name>/`` (gripper.yaml, README, fit scripts), where the
 workflow (``gripper_dir: data/grippers``), the tests and the benches find them in a checkout. A
 wheel has no checkout beside it, so the build copies that folder into the package as
-``graspfactory/builtin_grippers/``, where :func:`graspfactory.grippers.builtin_gripper_dir` finds
+``graspfactory/builtin_grippers/``, where :func:`graspfactory.grippers.builtin_gripper_root` finds
 it with ``importlib.resources``. An editable install reads ``data/grippers`` in place.
 """
 

@@ -16,7 +16,7 @@ repair, decimate, decompose, sample, collide, cluster, with the config's setting
 into bench/out/evaluate_objects/<set>/results/, laid out like a run's results/ (``--results DIR``
 reads a finished run's stores instead, for the default set). Then, per object and gripper:
 
-- **whole job**: ``graspfactory evaluate`` as the workflow's rule calls it (a fresh process,
+- **whole job**: ``graspfactory stage evaluate`` as the workflow's rule calls it (a fresh process,
   ``--threads 1``, --per-object representatives): start-up, loading, every grasp's robust trials
   (``evaluate.robust.trials``; ``whole_job_trials_per_cpu_s`` counts them), the recording's
   re-simulations and the store. Its grasps, and its nominal trials' labels, are what the rest of
@@ -126,10 +126,10 @@ def whole_job(res: Path, oid: str, gname: str, params: dict, n: int, seed: int,
         elif p.exists():
             p.unlink()
     exe = Path(sys.executable).parent / "graspfactory"
-    cmd = [str(exe), "evaluate", "--clusters", str(d / "clusters.zarr"), "--grasps", str(d / "collision_free.zarr"),
+    cmd = [str(exe), "stage", "evaluate", "--clusters", str(d / "clusters.zarr"), "--grasps", str(d / "collision_free.zarr"),
            "--convex", str(res / "objects" / oid / "convex.zarr"), "--mesh", str(res / "objects" / oid / "repair.zarr"),
            "--gripper", str(REPO / "data/grippers" / gname / "gripper.yaml"), "--object", oid, "--out", str(store),
-           "--recording", str(rec), "--threads", "1",
+           "--out-recording", str(rec), "--threads", "1",
            "--params", json.dumps(dict(params, max_grasps={gname: n})), "--seed", str(seed)]
     r0, t = resource.getrusage(resource.RUSAGE_CHILDREN), time.perf_counter()
     p = subprocess.run(cmd, capture_output=True, text=True)
@@ -287,7 +287,7 @@ def main():
                           "success_rate"] + [f"{r}_agreement" for r in refs] + [f"{r}_per_s" for r in refs]))
     print("json:", write_json(args.name, {"rows": rows, "summary": summary, "fast": cfg["evaluate"], "references": refs,
                                           "sets": sets, "per_object": args.per_object, "code": code,
-                                          "note": "whole_job: `graspfactory evaluate` in a fresh process, --threads 1, "
+                                          "note": "whole_job: `graspfactory stage evaluate` in a fresh process, --threads 1, "
                                                   "per_object grasps: start-up, loading, labels, recording "
                                                   "re-simulations, store; sim: evaluate_grasps alone"}))
     (OUT / f"{args.name}.partial.json").unlink(missing_ok=True)

@@ -88,12 +88,12 @@ def paper_job(workdir: Path, object_id: str, cores: int) -> list[dict]:
         if d.exists():
             shutil.rmtree(d)
         d.mkdir(parents=True)
-        cmd = [str(exe), "evaluate", "--clusters", str(res / "grasps" / g / object_id / "clusters.zarr"),
+        cmd = [str(exe), "stage", "evaluate", "--clusters", str(res / "grasps" / g / object_id / "clusters.zarr"),
                "--grasps", str(res / "grasps" / g / object_id / "collision_free.zarr"),
                "--convex", str(res / "objects" / object_id / "convex.zarr"),
                "--mesh", str(res / "objects" / object_id / "repair.zarr"),
                "--gripper", str(REPO / "data/grippers" / g / "gripper.yaml"), "--object", object_id,
-               "--out", str(d / "eval.zarr"), "--recording", str(d / "eval.rrd"), "--threads", str(cores),
+               "--out", str(d / "eval.zarr"), "--out-recording", str(d / "eval.rrd"), "--threads", str(cores),
                "--params", json.dumps(params), "--seed", str(cfg["seed"])]
         print(f"paper-count job: {g} {object_id}, {n} grasps, --threads {cores} ...", flush=True)
         r0, t = resource.getrusage(resource.RUSAGE_CHILDREN), time.perf_counter()

@@ -244,8 +244,6 @@ def test_unknown_gripper_protocol_is_a_clear_error(panda, params):
 
 def test_evaluate_any_grasp_file(tmp_path, panda):
     """`evaluate-grasps` on a plain .npz of poses and widths, with a mesh in millimetres."""
-    import argparse
-
     from graspfactory.physics.external import evaluate_external
     from graspfactory.store import read_arrays, read_meta
 
@@ -254,10 +252,8 @@ def test_evaluate_any_grasp_file(tmp_path, panda):
     poses = np.stack([face_grasp(panda, 0.05), face_grasp(panda, 0.03, yaw=np.pi / 2),
                       face_grasp(panda, 0.05, offset=(0, 0, -0.08))])  # the last one misses
     np.savez(tmp_path / "preds.npz", poses=poses, widths=np.array([0.05, 0.03, 0.05]))
-    ns = argparse.Namespace(grasps=str(tmp_path / "preds.npz"), mesh=str(mesh), gripper=str(panda.path.parent),
-                            out=str(tmp_path / "eval.zarr"), units="mm", config=None, mass=0.2, density=None,
-                            friction=None, limit=None, threads=1)
-    summary = evaluate_external(ns)
+    summary = evaluate_external(grasps=tmp_path / "preds.npz", mesh=mesh, gripper=panda.path.parent,
+                                out=tmp_path / "eval.zarr", units="mm", mass=0.2)
     a = read_arrays(tmp_path / "eval.zarr")
     assert list(a["success"]) == [True, True, False] and summary["evaluated"] == 3
     assert read_meta(tmp_path / "eval.zarr")["record"]["mass_kg"] == pytest.approx(0.2)
@@ -283,17 +279,16 @@ def test_evaluate_grasps_refuses_widths_beyond_the_stroke_and_a_mesh_without_uni
     trimesh.creation.box((50.0, 30.0, 40.0)).export(mesh)
     rc = main(["evaluate-grasps", "--grasps", str(tmp_path / "ok.npz"), "--mesh", str(mesh), "--gripper",
                str(panda.path.parent), "--out", str(tmp_path / "e.zarr")])
-    assert rc == 1 and not (tmp_path / "e.zarr").exists()
+    assert rc == 2 and not (tmp_path / "e.zarr").exists()
     assert "--units is required" in capsys.readouterr().err
 
 
 def test_audit_of_an_evaluate_grasps_store(tmp_path, panda):
     """`audit` rebuilds the object of an evaluate-grasps store from the mesh it names, reproduces a
     success and a failure, writes their recordings, and says when a label does not reproduce."""
-    import argparse
-
     import zarr
 
+    from graspfactory.errors import InputError
     from graspfactory.physics.audit import audit
     from graspfactory.physics.external import evaluate_external
 
@@ -302,9 +297,8 @@ def test_audit_of_an_evaluate_grasps_store(tmp_path, panda):
     poses = np.stack([face_grasp(panda, 0.05), face_grasp(panda, 0.05, offset=(0, 0, -0.08))])
     np.savez(tmp_path / "preds.npz", poses=poses, widths=np.array([0.05, 0.05]))
     store = tmp_path / "eval.zarr"
-    evaluate_external(argparse.Namespace(grasps=str(tmp_path / "preds.npz"), mesh=str(mesh),
-                                         gripper=str(panda.path.parent), out=str(store), units="mm", config=None,
-                                         mass=0.2, density=None, friction=None, limit=None, threads=1))
+    evaluate_external(grasps=str(tmp_path / "preds.npz"), mesh=str(mesh), gripper=panda.path.parent, out=store,
+                      units="mm", mass=0.2)
     for grasp in (0, 1):
         out = tmp_path / f"audit-{grasp}.rrd"
         assert audit(str(store), grasp, out=str(out))
@@ -314,7 +308,7 @@ def test_audit_of_an_evaluate_grasps_store(tmp_path, panda):
     k = zarr.open_array(str(store / "trial_success"), mode="r").shape[1]
     assert k == 5 and zarr.open_array(str(store / "trial_friction_scale"), mode="r")[0, 3] != 1.0
     assert audit(str(store), 0, out=str(tmp_path / "trial.rrd"), trial=3)
-    with pytest.raises(SystemExit, match="trial 5 out of range"):
+    with pytest.raises(InputError, match="trial 5 out of range"):
         audit(str(store), 0, out=str(tmp_path / "none.rrd"), trial=5)
     # a stored outcome that the simulation does not give is reported, not confirmed
     zarr.open_array(str(store / "trial_success"), mode="r+")[0, 0] = False
@@ -322,7 +316,7 @@ def test_audit_of_an_evaluate_grasps_store(tmp_path, panda):
     # the mesh moved: a clear error, and --mesh finds it
     moved = tmp_path / "elsewhere.stl"
     mesh.rename(moved)
-    with pytest.raises(SystemExit, match="block.stl"):
+    with pytest.raises(InputError, match="block.stl"):
         audit(str(store), 1, out=str(tmp_path / "x.rrd"))
     assert audit(str(store), 1, out=str(tmp_path / "x.rrd"), mesh=str(moved))
 
@@ -391,8 +385,6 @@ def test_evaluate_grasps_with_the_table_the_object_stood_on_and_its_audit(tmp_pa
     """A real scene's grasp file gives the table under the object (``support``): a hand that
     would start below it is moved back along its approach, the plane goes into the store, and
     ``audit`` replays each trial where it started; a bad plane is refused with the file named."""
-    import argparse
-
     from graspfactory.physics.audit import audit
     from graspfactory.physics.external import evaluate_external, read_grasp_file
     from graspfactory.physics.labels import FAILURES
@@ -414,10 +406,8 @@ def test_evaluate_grasps_with_the_table_the_object_stood_on_and_its_audit(tmp_pa
     np.savez(tmp_path / "scene.npz", poses=np.stack([pose, pose]), widths=np.array([0.05, 0.05]),
              support=np.stack([plane, out]))
     store = tmp_path / "eval.zarr"
-    summary = evaluate_external(argparse.Namespace(grasps=str(tmp_path / "scene.npz"), mesh=str(mesh),
-                                                   gripper=str(panda.path.parent), out=str(store), units="mm",
-                                                   config=None, mass=0.2, density=None, friction=None, limit=None,
-                                                   threads=1))
+    summary = evaluate_external(grasps=str(tmp_path / "scene.npz"), mesh=str(mesh), gripper=panda.path.parent,
+                                out=store, units="mm", mass=0.2)
     a = read_arrays(store)
     assert np.array_equal(a["support"], np.stack([plane, out]))
     k = a["trial_success"].shape[1]

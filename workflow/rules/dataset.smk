@@ -22,8 +22,8 @@ rule split:
         mem_mb=500,
         runtime=5,
     shell:
-        "graspfactory split --manifest {input.manifest:q} --out {output.table:q} "
-        "--lists {params.lists:q} --params {params.p:q} --seed {params.seed} > {log:q} 2>&1"
+        "graspfactory stage split --manifest {input.manifest:q} --out {output.table:q} "
+        "--out-lists {params.lists:q} --params {params.p:q} --seed {params.seed} > {log:q} 2>&1"
 
 
 rule merge:
@@ -31,6 +31,7 @@ rule merge:
         manifest=config["manifest"],
         split="results/dataset/split.tsv",
         artifacts=dataset_inputs,
+        spec=gripper_spec,
     output:
         store=directory("results/dataset/{gripper}.zarr"),
         manifest="results/dataset/{gripper}.manifest.json",
@@ -50,8 +51,8 @@ rule merge:
         mem_mb=4000,
         runtime=120,
     shell:
-        "graspfactory merge --manifest {input.manifest:q} --split {input.split:q} --results {params.results:q} "
-        "--gripper {wildcards.gripper} --out {output.store:q} --dataset-manifest {output.manifest:q} "
+        "graspfactory stage merge --manifest {input.manifest:q} --split {input.split:q} --results {params.results:q} "
+        "--gripper {input.spec:q} --out {output.store:q} --out-manifest {output.manifest:q} "
         "--params {params.p:q} --full-config {params.config:q} --threads {threads} > {log:q} 2>&1"
 
 
@@ -83,5 +84,5 @@ rule stats:
         mem_mb=4000,
         runtime=30,
     shell:
-        "graspfactory stats --dataset {input:q} --out-dir {params.out_dir:q} "
+        "graspfactory stats --dataset {input:q} --out {params.out_dir:q} "
         "--params {params.p:q} --seed {params.seed} > {log:q} 2>&1"

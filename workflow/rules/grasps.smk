@@ -22,7 +22,7 @@ rule sample:
         mem_mb=2000,
         runtime=10,
     shell:
-        "graspfactory sample --repaired {input.repaired:q} --decimated {input.decimated:q} "
+        "graspfactory stage sample --repaired {input.repaired:q} --decimated {input.decimated:q} "
         "--gripper {input.spec:q} --object {wildcards.object} --out {output:q} "
         "--params {params.p:q} --seed {params.seed} > {log:q} 2>&1"
 
@@ -48,7 +48,7 @@ rule collide:
         mem_mb=2000,
         runtime=15,
     shell:
-        "graspfactory collide --candidates {input.candidates:q} --mesh {input.mesh:q} "
+        "graspfactory stage collide --candidates {input.candidates:q} --mesh {input.mesh:q} "
         "--gripper {input.spec:q} --object {wildcards.object} --out {output:q} "
         "--params {params.p:q} --seed {params.seed} > {log:q} 2>&1"
 
@@ -73,7 +73,7 @@ rule cluster:
         mem_mb=4000,
         runtime=15,
     shell:
-        "graspfactory cluster --grasps {input.grasps:q} --gripper {input.spec:q} "
+        "graspfactory stage cluster --grasps {input.grasps:q} --gripper {input.spec:q} "
         "--object {wildcards.object} --out {output:q} --params {params.p:q} --seed {params.seed} > {log:q} 2>&1"
 
 
@@ -114,7 +114,7 @@ rule decompose:
         mem_mb=2000,
         runtime=30,
     shell:
-        "graspfactory decompose --mesh {input:q} --object {wildcards.object} --out {output:q} "
+        "graspfactory stage decompose --mesh {input:q} --object {wildcards.object} --out {output:q} "
         "--params {params.p:q} --seed {params.seed} > {log:q} 2>&1"
 
 
@@ -148,6 +148,6 @@ rule evaluate:
         runtime=120,
         **EVALUATE_GPU,
     shell:
-        "graspfactory evaluate --clusters {input.clusters:q} --grasps {input.grasps:q} --convex {input.convex:q} "
+        "graspfactory stage evaluate --clusters {input.clusters:q} --grasps {input.grasps:q} --convex {input.convex:q} "
         "--mesh {input.mesh:q} --gripper {input.spec:q} --object {wildcards.object} --out {output.store:q} "
-        "--recording {output.recording:q} --threads {threads} --params {params.p:q} --seed {params.seed} > {log:q} 2>&1"
+        "--out-recording {output.recording:q} --threads {threads} --params {params.p:q} --seed {params.seed} > {log:q} 2>&1"

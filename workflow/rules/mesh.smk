@@ -19,7 +19,7 @@ rule import_object:
         mem_mb=1000,
         runtime=5,
     shell:
-        "graspfactory import --manifest {input.manifest:q} --object {wildcards.object} --out {output:q} > {log:q} 2>&1"
+        "graspfactory stage import --manifest {input.manifest:q} --object {wildcards.object} --out {output:q} > {log:q} 2>&1"
 
 
 rule repair:
@@ -41,7 +41,7 @@ rule repair:
         mem_mb=2000,
         runtime=15,
     shell:
-        "graspfactory repair --mesh {input:q} --object {wildcards.object} --out {output:q} "
+        "graspfactory stage repair --mesh {input:q} --object {wildcards.object} --out {output:q} "
         "--params {params.p:q} --seed {params.seed} > {log:q} 2>&1"
 
 
@@ -64,5 +64,5 @@ rule decimate:
         mem_mb=2000,
         runtime=10,
     shell:
-        "graspfactory decimate --mesh {input:q} --object {wildcards.object} --out {output:q} "
+        "graspfactory stage decimate --mesh {input:q} --object {wildcards.object} --out {output:q} "
         "--params {params.p:q} --seed {params.seed} > {log:q} 2>&1"
