@@ -7,7 +7,7 @@ what it costs, per engine.
 ``--results``: a finished run's results/ (its eval stores: every trial of every evaluated grasp,
 with the labels it got on that run's parts). ``--parts``: another results/ tree whose
 ``objects/<id>/convex.zarr`` hold the parts to try (for example the same objects decomposed with
-other ``decompose:`` settings by ``graspfactory decompose``). Each object's stored trials are
+other ``decompose:`` settings by ``graspfactory stage decompose``). Each object's stored trials are
 simulated again in ``--engine`` on the other parts, and compared with the stored labels: trial
 and robust-label agreement, the parts on both sides, the parts' union against the mesh as the
 decompose records give it, and wall seconds per trial with ``--workers`` (the stored run's own
