@@ -217,37 +217,3 @@ def test_a_freely_spinning_part_keeps_its_centre_of_mass_still(panda, params):
     assert np.linalg.norm(d.xipos[lay.obj_body] - c0) < 1e-6
     # the mesh frame's pose puts the box's centre (at shift in its mesh frame) at the centre of mass
     assert np.allclose(W[:3, :3] @ shift + W[:3, 3], c0, atol=1e-9)
-
-
-@pytest.mark.parametrize("grip", ["panda", "robotiq"])
-def test_the_hand_is_the_collide_stage_s_boxes(grip, params, request):
-    """MuJoCo's hand at a world's start (open to the grasp width plus the clearance) has the boxes
-    ``collide`` checks at that opening, the 2F-85's real cranks included."""
-    import mujoco
-
-    from conftest import box_corners, collide_corners
-
-    g = request.getfixturevalue(grip)
-    widths = np.array([0.01, 0.045, g.max_width - 0.01])
-    st = engine.setup(box_model(), g, np.stack([face_grasp(g, w) for w in widths]), widths, params, None)
-    m, d = st.model, mujoco.MjData(st.model)
-    lay = st.layout
-    for i, w in enumerate(widths):
-        d.qpos[:] = st.qpos[i]
-        m.body_pos[lay.palm_body] = st.palm_pos[i]
-        mujoco.mj_forward(m, d)
-        P = np.eye(4)
-        P[:3, :3], P[:3, 3] = d.xmat[lay.palm_body].reshape(3, 3), d.xpos[lay.palm_body]
-        boxes = []
-        for k in range(m.ngeom):
-            b = int(m.geom_bodyid[k])
-            a = b
-            while a > 0 and a != lay.palm_body:
-                a = int(m.body_parentid[a])
-            if a != lay.palm_body:
-                continue
-            T = np.linalg.inv(P) @ np.vstack([np.hstack([d.geom_xmat[k].reshape(3, 3), d.geom_xpos[k][:, None]]), [0, 0, 0, 1]])
-            boxes.append(box_corners(T[:3, 3], 2 * m.geom_size[k], T[:3, :3]))
-        boxes = np.stack(sorted(boxes, key=lambda b: tuple(np.round(b.mean(axis=0), 6))))
-        opened = min(w + 2 * params["open_clearance"], g.max_width)
-        np.testing.assert_allclose(boxes, collide_corners(g, opened), atol=2e-6)

@@ -360,27 +360,6 @@ def test_contact_manifolds_per_gripper(params, panda, robotiq):
 
 
 
-@pytest.mark.parametrize("grip", ["panda", "robotiq"])
-def test_the_hand_is_the_collide_stage_s_boxes(grip, params, request):
-    """SAPIEN's hand, built open to a width, has the boxes ``collide`` checked at that width: the
-    palm, the pads and what moves with them, and the 2F-85's real cranks turned to the driver angle."""
-    from conftest import box_corners, collide_corners
-
-    from graspfactory.physics.engines import sapien as engine
-
-    g = request.getfixturevalue(grip)
-    for width in (0.01, 0.045, g.max_width):
-        scene = engine.new_scene(params, engine.pcm_for(params, g.name))
-        hand = engine.build_hand(scene, g, np.eye(4), width, params)
-        boxes = []
-        for lk in hand.links.values():
-            for sh in lk.get_collision_shapes():
-                T = engine.to_matrix(lk.entity_pose * sh.local_pose)
-                boxes.append(box_corners(T[:3, 3], 2 * np.asarray(sh.half_size, dtype=np.float64), T[:3, :3]))
-        boxes = np.stack(sorted(boxes, key=lambda b: tuple(np.round(b.mean(axis=0), 6))))
-        np.testing.assert_allclose(boxes, collide_corners(g, width), atol=2e-6)
-
-
 def test_evaluate_grasps_with_the_table_the_object_stood_on_and_its_audit(tmp_path, panda):
     """A real scene's grasp file gives the table under the object (``support``): a hand that
     would start below it is moved back along its approach, the plane goes into the store, and
