@@ -142,14 +142,7 @@ def test_object_moving_in_the_hand_is_slipped_not_success(panda, params):
 def test_slip_is_measured_at_the_grasp_point():
     """A part that turns about the grasp point has not slid through the fingers, however far its
     own origin moves; one that slides along the pads has."""
-    from types import SimpleNamespace
-
-    from graspfactory.physics.engines.sapien import _finish
-    from graspfactory.physics.protocol import Outcome
-    from graspfactory.physics.engines.sapien import to_pose
-
-    def link(T):
-        return SimpleNamespace(entity=SimpleNamespace(pose=to_pose(T)))
+    from graspfactory.physics.protocol import slip_of
 
     grasp_point = np.array([0.0, 0.0, 0.1, 1.0])  # the TCP, 10 cm along the palm's z
     closed = np.eye(4)
@@ -158,9 +151,9 @@ def test_slip_is_measured_at_the_grasp_point():
     slide = np.eye(4)
     slide[2, 3] = 0.02
     for motion, expected in ((turn, 0.0), (slide, 0.02)):
-        out = _finish(Outcome(True, "none"), {}, False, link(np.eye(4)), link(motion @ closed), (closed, grasp_point))
-        assert out.slip_translation == pytest.approx(expected, abs=1e-6)
-        assert out.slip_rotation == pytest.approx(0.5 if motion is turn else 0.0, abs=1e-6)
+        translation, rotation = slip_of(closed, grasp_point, np.eye(4), motion @ closed)
+        assert translation == pytest.approx(expected, abs=1e-6)
+        assert rotation == pytest.approx(0.5 if motion is turn else 0.0, abs=1e-6)
 
 
 def test_very_low_friction_loses_the_grasp(panda, params):
@@ -173,7 +166,7 @@ def test_between_at_end_stops_once_the_object_cannot_come_back(robotiq, params, 
     """A 2F-85 grasp at very low friction drops the box. The run stops once the free box's path
     keeps it out of the hand's reach to the end; its label is the one running to the end gives, and
     it is dated from when both pads last touched, not from the end."""
-    import graspfactory.physics.engines.sapien as ev
+    import graspfactory.physics.protocol as protocol
 
     obj = box_model()
     p = dict(params, friction=0.005)  # 2 x 100 N x 0.005 = 1 N of friction for 2 N of weight
@@ -184,7 +177,7 @@ def test_between_at_end_stops_once_the_object_cannot_come_back(robotiq, params, 
     assert not early.success and early.failure == "lost", early
     assert len(early.trajectory["time"]) < n_total - 10  # stopped early
     assert early.failure_phase < len(prot["phases"]) + 1 and early.failure_time < early.trajectory["time"][-1]
-    monkeypatch.setattr(ev, "_gone", lambda *a: False)
+    monkeypatch.setattr(protocol, "free_flight_clear", lambda *a: False)
     full = simulate(obj, robotiq, face_grasp(robotiq, 0.05), 0.05, p, prot, keep_trajectory=True)
     assert len(full.trajectory["time"]) == n_total
     assert (full.success, full.failure, full.failure_phase, full.failure_time) == \
@@ -234,6 +227,41 @@ def test_labels_do_not_depend_on_workers(robotiq, params):
     # turn in while the hand closes (collide drops it), so its pads never reach the box
     assert [o.success for o in one] == [True, True, False, False]
     assert one[2].failure == "no_contact" and one[2].closed_width > 0.051
+
+
+def test_a_world_does_not_depend_on_the_batch_around_it(panda, params, monkeypatch):
+    """Each SAPIEN world is a scene of its own: a trial's outcome and states are the same to the
+    bit alone, among other trials (successes, an initial collision, a lost grasp, perturbed
+    trials), at another place in the batch, in other groups and in other processes."""
+    import graspfactory.physics.engines.sapien as engine
+    from graspfactory.physics.robust import NOMINAL, Trial
+
+    obj = box_model()
+    prot = protocol_for(params, panda)
+    poses = np.stack([face_grasp(panda, 0.05, yaw=y, offset=(0.0, 0.0, dz))
+                      for y, dz in ((0.0, 0.0), (0.4, 0.005), (0.0, -0.03), (0.2, 0.0), (0.0, 0.0), (0.1, 0.002))])
+    widths = np.array([0.05, 0.05, 0.05, 0.05, 0.02, 0.05])  # the fifth starts inside the box
+    trials = [NOMINAL, Trial(0.8, 1.2, 0.9, (0.002, -0.001, 0.0), (0.0, 0.05, 0.0)), NOMINAL,
+              Trial(0.004, 1.0, 1.0, (0.0, 0.0, 0.0), (0.0, 0.0, 0.0)), NOMINAL, Trial(1.2, 0.8, 1.1, (0.0, 0.002, 0.001),
+                                                                                       (0.03, 0.0, -0.02))]
+    both = evaluate_grasps(obj, panda, poses, widths, params, workers=1, trials=trials, keep_trajectory=True)
+    assert {"none", "no_contact", "lost", "initial_collision"} <= {o.failure for o in both}
+
+    def same(a, b):
+        np.testing.assert_equal(outcome_dict(a), outcome_dict(b))  # NaN == NaN
+        for k in ("object", "links", "time", "phase", "force"):
+            assert np.array_equal(a.trajectory[k], b.trajectory[k]), k
+
+    for i in range(len(poses)):
+        alone = engine.simulate(obj, panda, poses[i], widths[i], params, prot, keep_trajectory=True, trial=trials[i])
+        same(alone, both[i])
+    order = np.arange(len(poses))[::-1]
+    monkeypatch.setattr(engine, "GROUP", 4)
+    for workers in (1, 2):
+        back = evaluate_grasps(obj, panda, poses[order], widths[order], params, workers=workers,
+                               trials=[trials[i] for i in order], keep_trajectory=True)
+        for r, i in enumerate(order):
+            same(back[r], both[i])
 
 
 def test_unknown_gripper_protocol_is_a_clear_error(panda, params):

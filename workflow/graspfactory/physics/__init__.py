@@ -1,1 +1,3 @@
-"""Physics evaluation in SAPIEN 3 (PhysX on the CPU): scenes, protocols and labels, recordings."""
+"""Physics evaluation: one protocol (``protocol.py``) that every engine (``engines/``) drives, one
+hand description (``hand.py``) that every engine builds, the robust label, the stages and the
+recordings."""

@@ -403,11 +403,10 @@ class BatchRun:
     The engine runs the batch in chunks of ``check_every`` steps (:meth:`chunk` gives each chunk's
     drive targets and whether the object's gravity is on), reports every step's object speed and
     spin and whether its state stayed finite (:meth:`motion`), and at the last step of each chunk
-    the contacts (:meth:`check`). Worlds whose label is known drop out (:attr:`running`). Unlike
-    the SAPIEN engine, which checks at fixed step indices and at the ramp's and the protocol's
-    last steps, a batch checks at every chunk's end: closing ends at the first check at or after
-    the ramp's end, and the run ends at the first check at or after the schedule's end (at most
-    ``check_every - 1`` steps later, the hand holding its last targets)."""
+    the contacts (:meth:`check`). Worlds whose label is known drop out (:attr:`running`). Every
+    engine checks at every chunk's end, and nowhere else: closing ends at the first check at or
+    after the ramp's end, and the run ends at the first check at or after the schedule's end (at
+    most ``check_every - 1`` steps later, the hand holding its last targets)."""
 
     def __init__(self, gripper: Gripper, params: dict, protocol: dict, dt: float, every: int,
                  start_q: np.ndarray, gains: tuple[float, float], force_limit: np.ndarray, obj_radius: float):

@@ -3,11 +3,9 @@
 from __future__ import annotations
 
 import os
-from concurrent.futures import ProcessPoolExecutor
 from dataclasses import asdict, dataclass
 from pathlib import Path
 
-import multiprocessing as mp
 import numpy as np
 
 from .. import seeds
@@ -16,12 +14,11 @@ from ..grippers import Gripper, load_gripper
 from ..stage import read_mesh, run_stage
 from ..store import Array, partial_path, read_arrays, read_meta
 from .decompose import decompose, hull_arrays, read_hulls
-from .engines import EngineModelError, engine, engine_info
-from .engines.sapien import simulate
+from .engines import EngineModelError, engine, engine_info, engine_name
 from .labels import FAILURES
 from .protocol import (MOTION, ObjectModel, Outcome, below_support, not_simulated_collision, object_mass,
                        open_width, per_gripper, phase_names)
-from .robust import NOMINAL, RobustLabel, apply, settings, trials_for
+from .robust import RobustLabel, apply, settings, trials_for
 
 LABEL_FIELDS = ("failure_phase", "failure_time", "closed_width", "slip_translation", "slip_rotation",
                 *MOTION, "contact_duration", "mean_contact_force")
@@ -62,49 +59,15 @@ def protocol_for(params: dict, gripper: Gripper) -> dict:
                          f"add one (have: {sorted(params['protocols'])})") from None
 
 
-# Worker state: set once per worker process (fork), so each task sends only its grasp.
-_W: dict = {}
-
-
-def _init(obj, gripper, params, protocol, keep_trajectory=False):
-    _W.update(obj=obj, gripper=gripper, params=params, protocol=protocol, keep=keep_trajectory)
-
-
-def _one(args):
-    T, w, trial = args
-    obj, gripper, T, params = apply(trial, _W["obj"], _W["gripper"], T, w, _W["params"])
-    o = simulate(obj, gripper, T, w, params, _W["protocol"], keep_trajectory=_W["keep"])
-    if not _W["keep"]:
-        o.trajectory = {}
-    return o
-
-
-def engine_name(params: dict) -> str:
-    """``evaluate.engine`` (stores from before the setting were SAPIEN's)."""
-    return params.get("engine") or "sapien"
-
-
 def evaluate_grasps(obj: ObjectModel, gripper: Gripper, poses: np.ndarray, widths: np.ndarray, params: dict,
                     workers: int = 1, keep_trajectory: bool = False, trials: list | None = None) -> list[Outcome]:
     """Simulate every grasp (at the nominal settings, or each in its own ``trials[i]``, one
     :class:`~.robust.Trial`) in ``evaluate.engine``; the result does not depend on ``workers``
     (SAPIEN: one fresh scene each, in processes; the batched engines: one world each, in one
     batch). ``keep_trajectory`` also returns each grasp's states (for recordings)."""
-    protocol = protocol_for(params, gripper)
-    name = engine_name(params)
-    if name != "sapien":
-        return engine(name).simulate_batch(obj, gripper, np.asarray(poses), np.asarray(widths), params, protocol,
-                                           trials=trials, workers=max(1, int(workers)), keep_trajectory=keep_trajectory)
-    tasks = list(zip(poses, widths, trials if trials is not None else [NOMINAL] * len(poses)))
-    workers = min(workers, len(tasks))
-    if workers <= 1:
-        _init(obj, gripper, params, protocol, keep_trajectory)
-        return [_one(t) for t in tasks]
-    with ProcessPoolExecutor(max_workers=workers, mp_context=mp.get_context("fork"),
-                             initializer=_init, initargs=(obj, gripper, params, protocol, keep_trajectory)) as ex:
-        # one grasp per task: a grasp takes 0.05-0.3 s, far above the cost of handing it over, and
-        # larger chunks left workers idle at the end of a job
-        return list(ex.map(_one, tasks, chunksize=1))
+    return engine(engine_name(params)).simulate_batch(obj, gripper, np.asarray(poses), np.asarray(widths), params,
+                                                      protocol_for(params, gripper), trials=trials,
+                                                      workers=max(1, int(workers)), keep_trajectory=keep_trajectory)
 
 
 #: what a hand that would start below a support plane does (``evaluate_robust``'s ``support_mode``;
@@ -353,7 +316,9 @@ def write_recording(path, object_id, gripper, obj, poses, widths, outcomes, para
                    {"object_id": object_id, "gripper": gripper.name, "friction": params["friction"],
                     "mass_kg": obj.mass, "dt": params["dt"]})
     for i, o in zip(picked, again):
-        assert o.success == outcomes[i].success and o.failure == outcomes[i].failure, "non-deterministic simulation"
+        if (o.success, o.failure) != (outcomes[i].success, outcomes[i].failure):
+            raise RuntimeError(f"{object_id} ({gripper.name}): grasp {i} simulated again gave {o.failure!r}, "
+                               f"first {outcomes[i].failure!r}: the simulation is not deterministic")
         label = {"success": o.success, "failure": o.failure, "phase": o.failure_phase, "time": round(o.failure_time, 4)}
         if probabilities is not None:
             label["success_probability"] = round(float(probabilities[i]), 4)

@@ -1,6 +1,6 @@
 """The MJX engine (MuJoCo XLA, on JAX): the model and batch of the ``mujoco`` engine, stepped by MJX.
 
-The same model (``mujoco.model_xml``, built without MuJoCo sensors: MJX's JAX implementation has
+The same model (``mujoco.model_spec``, built without MuJoCo sensors: MJX's JAX implementation has
 no contact sensors with body or subtree matching) and the same worlds (``mujoco.setup``): each
 trial of each grasp is one world, with its own palm offset, object mass and inertia, geom
 friction and finger force range. Those per-world model fields, and the constants MuJoCo derives
@@ -79,7 +79,7 @@ every numpy field of ``mjx.Model``, the meshes' raw arrays (``mesh_vert`` ...) a
 hull's collision data (``_impl.mesh_convex``: vertices, faces of up to 20 vertices, face
 normals, edges) are arrays whose shapes are the hull's counts. So that objects share compiles,
 each object's model is padded to a shape class (:data:`PAD`, :func:`shape_class`): the number of
-parts to the next power of two with padding parts that never touch (``mujoco.model_xml``'s
+parts to the next power of two with padding parts that never touch (``mujoco.model_spec``'s
 ``dummy_parts``: massless, 100 m away), each hull's collision arrays to the class's counts (rows
 repeated, which changes no choice the collider makes), and the static fields the step does not
 read replaced by placeholders that raise if read (:data:`UNUSED_STATIC`). Two objects of one
@@ -198,7 +198,7 @@ def _per_world(st) -> dict[str, np.ndarray]:
 
 def _setup(obj, gripper, poses, widths, params, trials, dummy_parts: int = 0):
     """``mujoco.setup`` without sensors (MJX rejects the contact sensors), with ``dummy_parts``
-    padding parts (``mujoco.model_xml``)."""
+    padding parts (``mujoco.model_spec``)."""
     return setup(obj, gripper, poses, widths, params, trials, sensors=False, dummy_parts=dummy_parts)
 
 

@@ -1,10 +1,15 @@
-"""The SAPIEN 3 engine (PhysX 5 on the CPU), one grasp per scene: the solver settings, the object
-(convex parts), the hand (an articulation), and the protocol's stepping loop (``simulate``; the
-protocol itself is ``physics/protocol.py``).
+"""The SAPIEN 3 engine (PhysX 5 on the CPU): the solver settings, the object (convex parts), the
+hand (an articulation built from ``physics/hand.py``'s description), and ``simulate_batch``, which
+steps the worlds and hands what it sees to the protocol (``physics/protocol.py``'s ``BatchRun``,
+the same checks at the same steps as every engine); no outcome is decided here.
 
-Every scene is built fresh for one grasp at a fixed origin, with every process-wide setting
+Every world is a fresh PhysX scene of its own at a fixed origin, with every process-wide setting
 (scene, body and shape configs) set explicitly first: SAPIEN keeps them per process, and a fresh
-scene with the same inputs is bit-identical, a reused one is not.
+scene with the same inputs is bit-identical, a reused one is not. Worlds are not put side by side
+in one scene: PhysX's step costs the same per world in one scene as in separate ones (measured:
+0.15 ms per world-step for the Panda at 1, 4 and 16 worlds), so nothing is shared, and a world's
+float32 state would depend on where it sits. ``GROUP`` worlds step together in one process, so
+that the protocol's checks are vectorised over them; the groups go to worker processes.
 
 The hand is a fixed-base articulation: virtual joints (prismatic x, y, z, then revolute yaw, roll,
 pitch about the world axes through the start TCP) carry the palm, so the protocol moves the hand by
@@ -38,9 +43,8 @@ from scipy.spatial.transform import Rotation
 
 from ...grippers import Gripper
 from ..hand import LINK_INERTIA, VIRTUAL_MASS, HandModel, hand_model
-from ..protocol import (FREE_MARGIN, VIRTUAL, ObjectModel, Outcome, between_pads, closed_target,
-                        free_flight_clear, hand_schedule, open_width,
-                        part_density, per_gripper, slip_of, world_from_gripper_start)
+from ..protocol import (VIRTUAL, BatchRun, Check, ObjectModel, Outcome, bar_radius, finger_force_limit, open_width, part_density, per_gripper, world_from_gripper_start)
+from ..robust import NOMINAL, apply
 
 #: the collision group 2 bit every hand shape of a fitted linkage carries (no self-collision)
 HAND_GROUP = 1 << 30
@@ -293,220 +297,191 @@ def _frame(R: np.ndarray, c: np.ndarray) -> np.ndarray:
     return T
 
 
-def simulate(obj: ObjectModel, gripper: Gripper, object_from_gripper: np.ndarray, width: float,
-             params: dict, protocol: dict, keep_trajectory: bool = False) -> Outcome:
-    """Simulate one grasp with the protocol; returns its outcome (and, on request, its states)."""
-    # this gripper's iteration count for every body of the scene (PhysX solves a contact pair at
-    # the larger of its two bodies' counts)
-    params = dict(params, position_iterations=position_iterations(params, gripper.name))
-    dt = float(params["dt"])
-    opened = open_width(gripper, width, params)
-    W_g = world_from_gripper_start(gripper, width)
-    W_o = W_g @ np.linalg.inv(object_from_gripper)
-    scene = new_scene(params, pcm_for(params, gripper.name))
-    body = add_object(scene, obj.hulls, W_o, obj.mass, obj.volume, params, obj.density)
-    moves, move_phase = hand_schedule(protocol["phases"], dt)
-    hand = build_hand(scene, gripper, W_g, opened, params)
-    finger_of = _finger_index(hand)
-    closed = closed_target(gripper)
-    start_targets = [float(j.get_drive_target()[0]) for j in hand.fingers]
-    n_ramp = max(1, int(round(params["close_time"] / dt)))
-    n_settle = max(1, int(round(params["settle_time"] / dt)))
-    # closing ends early once the grip is set (see the module docstring, point 3); without the
-    # setting (labels stored before it existed) the ramp always runs its full length
-    hold = params.get("grip_hold")
-    grip = _GripTest(hand, start_targets, closed) if hold is not None else None
-    set_since = None  # first check of the current run with the grip set
-    n_close = n_ramp  # the number of closing steps, final once closing has ended
-    closing = True
-    every = max(1, int(params["check_every"]))
-    criterion = protocol["success"]
-    traj = {"object": [], "links": [], "phase": [], "time": [], "force": []} if keep_trajectory else {}
-    shown = [n for n in hand.links if n == "palm" or n.startswith(("left", "right"))]
-    if keep_trajectory:
-        traj["link_names"] = shown
-        traj["link_boxes"] = [[(np.asarray(sh.half_size), np.concatenate([sh.local_pose.p, sh.local_pose.q]))
-                               for sh in hand.links[n].get_collision_shapes()] for n in shown]
-    out = Outcome(success=False, failure="none")
-    in_contact_since = None
-    forces = []
-    palm = hand.links["palm"]
-    palm_from_object_closed = grasp_point = None
-    apart_since = None  # first check of the current run without contact on both fingers
-    # while closing: whether both fingers touched at some check, and the first check of the gap since
-    ever_both, closing_gap = False, None
-    grace = float(params["contact_grace"])
+class _World:
+    """One trial's scene (a fresh PhysX scene of its own: SAPIEN's CPU scenes share nothing, so a
+    world steps the same whichever worlds are alive beside it) and the handles the protocol's
+    checks read."""
 
-    def phase_at(step):
-        if step < n_close:
-            return 0
-        if step < n_close + n_settle:
-            return 1
-        return int(move_phase[step - n_close - n_settle])
+    def __init__(self, obj: ObjectModel, gripper: Gripper, pose: np.ndarray, width: float, params: dict, trial,
+                 keep: bool):
+        obj, g, T, p = apply(trial, obj, gripper, pose, width, params)
+        # this gripper's iteration count for every body of the scene (PhysX solves a contact pair
+        # at the larger of its two bodies' counts)
+        p = dict(p, position_iterations=position_iterations(p, g.name))
+        self.opened = open_width(g, width, p)
+        W_g = world_from_gripper_start(g, width)
+        self.scene = new_scene(p, pcm_for(p, g.name))
+        self.body = add_object(self.scene, obj.hulls, W_g @ np.linalg.inv(T), obj.mass, obj.volume, p, obj.density)
+        self.ent = self.body.entity
+        self.hand = build_hand(self.scene, g, W_g, self.opened, p)
+        self.finger_of = _finger_index(self.hand)
+        names = [j.name for j in self.hand.articulation.active_joints]
+        self.finger_dofs = [names.index(j.name) for j in self.hand.fingers]
+        #: the finger drives' start targets as PhysX holds them (float32)
+        self.start_q = [float(j.get_drive_target()[0]) for j in self.hand.fingers]
+        self.limit = finger_force_limit(g, self.opened)
+        self.palm = self.hand.links["palm"].entity
+        self.gravity = False
+        self.fingers_closed = False
+        self.shown = [n for n in self.hand.links if n == "palm" or n.startswith(("left", "right"))] if keep else []
+        self.shown_entities = [self.hand.links[n].entity for n in self.shown]
 
-    def fail(kind, phase, step):
-        out.failure, out.failure_phase, out.failure_time = kind, int(phase), step * dt
-        return out
+    def boxes(self) -> list:
+        """Each shown link's boxes, (half size, pose [x y z qw qx qy qz]) in its frame."""
+        return [[(np.asarray(sh.half_size), np.concatenate([sh.local_pose.p, sh.local_pose.q]))
+                 for sh in self.hand.links[n].get_collision_shapes()] for n in self.shown]
 
-    # between_at_end: the hand's pivot per step (virtual x, y, z targets), to see when a free object
-    # can no longer come back (see the module docstring, point 6); set once closing has ended
-    if criterion == "between_at_end":
-        com_local = np.asarray(body.cmass_local_pose.p, dtype=np.float64)
-        obj_radius = max(float(np.linalg.norm(h - com_local, axis=1).max()) for h in obj.hulls)
-        reach = obj_radius + hand.reach + 2 * float(params["contact_offset"]) + FREE_MARGIN
-        g_z = -float(params["gravity"])
-    pivot = None
-
-    ent = body.entity
-    # per move step, only the virtual joints whose target changes are set (the others keep theirs)
-    moving = [(hand.virtual[name], k) for k, name in enumerate(VIRTUAL) if np.any(moves[:, k] != 0)]
-    n_total = n_close + n_settle + len(moves)  # final once closing has ended
-    step = -1
-    while step + 1 < n_total:
-        step += 1
-        if closing:
-            phase = 0
-            s = (step + 1) / n_ramp
-            for j, t0 in zip(hand.fingers, start_targets):
-                j.set_drive_target(t0 + (closed - t0) * s)
-        elif step < n_close + n_settle:
-            phase = 1
-            if step == n_close:
-                body.set_disable_gravity(False)
-        else:
-            i = step - n_close - n_settle
-            phase = int(move_phase[i])
-            for j, k in moving:
-                j.set_drive_target(float(moves[i, k]))
-        scene.step()
-        pose = ent.pose
-        p, q = pose.p.tolist(), pose.q.tolist()  # Python floats: cheaper than numpy scalars here
-        vx, vy, vz = body.linear_velocity.tolist()
-        wx, wy, wz = body.angular_velocity.tolist()
-        speed = math.sqrt(vx * vx + vy * vy + vz * vz)
-        spin = math.sqrt(wx * wx + wy * wy + wz * wz)
-        if keep_trajectory:
-            traj["object"].append(np.array(p + q, dtype=np.float64))
-            traj["links"].append(np.stack([np.concatenate([hand.links[n].entity.pose.p, hand.links[n].entity.pose.q])
-                                           for n in shown]).astype(np.float64))
-            traj["phase"].append(phase)
-            traj["time"].append((step + 1) * dt)
-        if step == 0:
-            # a start inside the part is a collision, whatever its depth and whatever the first
-            # step made of it (a deep overlap is pushed apart fast, or read as deep penetration):
-            # it is looked at before the instability bounds, which are for runs that blow up
-            first = _contacts(scene, body, finger_of, dt)
-            if first[2] < -params["penetration_tolerance"]:
-                return _finish(fail("initial_collision", phase, step), traj, keep_trajectory)
-        # a non-finite position, orientation or velocity makes the sum non-finite
-        if not math.isfinite(sum(p) + sum(q) + speed + spin) or speed > params["max_speed"]:
-            return _finish(fail("unstable", phase, step), traj, keep_trajectory)
-        if phase == 0:
-            out.motion_closing_linear += speed * dt
-            out.motion_closing_angular += spin * dt
-        elif phase >= 2:
-            out.motion_perturb_linear += speed * dt
-            out.motion_perturb_angular += spin * dt
-        if step % every and step not in (0, n_total - 1) and not (closing and step == n_ramp - 1):
-            continue
-        touching, force, deepest, any_contact = first if step == 0 else _contacts(scene, body, finger_of, dt)
-        if keep_trajectory:
-            traj["force"].append((step * dt, force))
-        if deepest < -params["max_penetration"]:
-            return _finish(fail("unstable", phase, step), traj, keep_trajectory)
-        both = all(touching)
-        if closing:
-            if both:
-                ever_both, closing_gap = True, None
-            elif closing_gap is None:
-                closing_gap = step
-            if grip is not None:
-                if both and grip.set():
-                    set_since = step if set_since is None else set_since
-                else:
-                    set_since = None
-            if step == n_ramp - 1 or (set_since is not None and (step - set_since) * dt >= hold):
-                # the grip is set (or the ramp is over): closing ends with this step; the drives
-                # stay at their force limit with the target at its end
-                closing = False
-                n_close = step + 1
-                n_total = n_close + n_settle + len(moves)
-                for j in hand.fingers:
-                    j.set_drive_target(closed)
-                if criterion == "between_at_end":
-                    pivot = np.concatenate([np.zeros((n_close + n_settle, 3)), moves[:, :3]])
-                out.closed_width = _opening(hand, gripper)
-                # as later on, a gap in contact shorter than the grace time is solver flicker
-                if not ever_both or (not both and (step - closing_gap) * dt >= grace):
-                    return _finish(fail("no_contact", phase, step), traj, keep_trajectory)
-                in_contact_since = step
-                apart_since = closing_gap
-                palm_from_object_closed = np.linalg.inv(to_matrix(palm.entity.pose)) @ to_matrix(body.entity.pose)
-                # the grasp point: the TCP (pad centre between the fingers, palm frame) at closing
-                grasp_point = np.array([0.0, 0.0, float(gripper.tcp_z(out.closed_width)), 1.0])
-        else:
-            if both:
-                forces.append(force)
-                apart_since = None
-                out.contact_duration = (step - in_contact_since + 1) * dt  # until the last contact
-            else:
-                apart_since = step if apart_since is None else apart_since
-                # a contact gap shorter than the grace time is solver flicker, not a lost grasp
-                if criterion == "contact_throughout" and (step - apart_since) * dt >= grace:
-                    return _finish(fail("lost", phase_at(apart_since), apart_since), traj, keep_trajectory, palm,
-                                   body, (palm_from_object_closed, grasp_point), forces)
-                if criterion == "between_at_end" and not any_contact and step < n_total - 1 and \
-                        _gone(body, pivot[step + 1:], dt, g_z, reach):
-                    return _finish(fail("lost", phase_at(apart_since), apart_since), traj, keep_trajectory, palm,
-                                   body, (palm_from_object_closed, grasp_point), forces)
-    if criterion == "between_at_end" and apart_since is not None and not _between(hand, body, gripper):
-        # the last check (at the last step) found no contact on both fingers, and the centre of mass
-        # is not between the pads either
-        return _finish(fail("lost", phase_at(apart_since), apart_since), traj, keep_trajectory, palm, body,
-                       (palm_from_object_closed, grasp_point), forces)
-    out.success = True
-    out = _finish(out, traj, keep_trajectory, palm, body, (palm_from_object_closed, grasp_point), forces)
-    if out.slip_translation > params["max_slip"]:
-        out.success = False
-        out.failure, out.failure_phase, out.failure_time = "slipped", int(phase), n_total * dt
-    return out
+    def com_local(self) -> np.ndarray:
+        return np.asarray(self.body.cmass_local_pose.p, dtype=np.float64)
 
 
-def _finish(out, traj, keep, palm=None, body=None, closed=None, forces=None):
-    """``closed``: (palm_from_object at closing, grasp point in the palm frame, homogeneous)."""
-    if palm is not None and closed is not None and closed[0] is not None:
-        palm_from_object_closed, grasp_point = closed
-        out.slip_translation, out.slip_rotation = slip_of(palm_from_object_closed, grasp_point, to_matrix(palm.entity.pose),
-                                                          to_matrix(body.entity.pose))
-    if forces:
-        out.mean_contact_force = float(np.mean(forces))
+def simulate_batch(obj: ObjectModel, gripper: Gripper, poses: np.ndarray, widths: np.ndarray, params: dict,
+                   protocol: dict, trials: list | None = None, workers: int = 1,
+                   keep_trajectory: bool = False) -> list[Outcome]:
+    """Every grasp (each in its trial, :class:`~..robust.Trial`; nominal without) as one world,
+    judged by the protocol's :class:`~..protocol.BatchRun` at the same steps as every engine.
+    Each world is a PhysX scene of its own; the worlds run in groups of :data:`GROUP`, the
+    groups in ``workers`` processes. The outcomes do not depend on ``workers`` or on the group
+    around a world. ``keep_trajectory`` also returns each world's states (for recordings)."""
+    n = len(poses)
+    if n == 0:
+        return []
+    trials = list(trials) if trials is not None else [NOMINAL] * n
+    tasks = [(np.asarray(poses[i:i + GROUP]), np.asarray(widths[i:i + GROUP]), trials[i:i + GROUP])
+             for i in range(0, n, GROUP)]
+    workers = min(max(1, int(workers)), len(tasks))
+    job = functools.partial(_run_group, obj, gripper, params=params, protocol=protocol, keep=keep_trajectory)
+    if workers <= 1:
+        groups = [job(t) for t in tasks]
+    else:
+        import multiprocessing as mp
+        from concurrent.futures import ProcessPoolExecutor
+
+        with ProcessPoolExecutor(max_workers=workers, mp_context=mp.get_context("fork")) as ex:
+            # a group takes 0.5-3 s, far above the cost of handing it over; one group per task
+            # keeps the workers busy to the end of a job
+            groups = list(ex.map(job, tasks, chunksize=1))
+    return [o for g in groups for o in g]
+
+
+#: worlds stepped together in one process (one BatchRun): the protocol's checks are vectorised
+#: over them, and a process holds this many scenes at once
+GROUP = 8
+
+
+def _run_group(obj: ObjectModel, gripper: Gripper, task: tuple, params: dict, protocol: dict,
+               keep: bool) -> list[Outcome]:
+    poses, widths, trials = task
+    n = len(poses)
+    dt, every = float(params["dt"]), max(1, int(params["check_every"]))
+    worlds = [_World(obj, gripper, poses[i], float(widths[i]), params, trials[i], keep) for i in range(n)]
+    w0 = worlds[0]
+    kin = gripper.spec["kinematics"]
+    r2 = 1.0 if kin["type"] == "prismatic" else bar_radius(gripper) ** 2
+    gains = (float(params["finger_stiffness"]) * r2, float(params["finger_damping"]) * r2)
+    com0 = w0.com_local()
+    obj_radius = max(float(np.linalg.norm(h - com0, axis=1).max()) for h in obj.hulls)
+    run = BatchRun(gripper, params, protocol, dt, every, np.array([w.start_q for w in worlds]), gains,
+                   np.array([w.limit for w in worlds]), obj_radius)
+    # per move step, only the virtual joints whose target ever changes are set (the others keep 0)
+    moving = [k for k, name in enumerate(VIRTUAL) if np.any(run.moves[:, k] != 0)]
+    traj = [{"object": [], "links": [], "phase": [], "time": [], "force": [], "link_names": w.shown,
+             "link_boxes": w.boxes()} for w in worlds] if keep else None
+    first = True
+    while run.running.any():
+        ids = np.flatnonzero(run.running)
+        fingers, hand_targets, gravity = run.chunk(ids)
+        m = len(ids)
+        speed, spin = np.zeros((m, every)), np.zeros((m, every))
+        finite = np.ones((m, every), dtype=bool)
+        deep0 = np.zeros(m)
+        states = [[] for _ in range(m)] if keep else None
+        contacts = []
+        for r, w in enumerate(ids):
+            world = worlds[w]
+            closing = bool(run.closing[w])
+            if bool(gravity[r]) and not world.gravity:
+                world.body.set_disable_gravity(False)
+                world.gravity = True
+            if not closing and not world.fingers_closed:
+                for j in world.hand.fingers:
+                    j.set_drive_target(float(fingers[r, 0, 0]))
+                world.fingers_closed = True
+            virtual = [(world.hand.virtual[VIRTUAL[k]], k) for k in moving] if not closing else []
+            body, ent, scene = world.body, world.ent, world.scene
+            for k in range(every):
+                if closing:
+                    for j, t in zip(world.hand.fingers, fingers[r, k]):
+                        j.set_drive_target(float(t))
+                for j, v in virtual:
+                    j.set_drive_target(float(hand_targets[r, k, v]))
+                scene.step()
+                pose = ent.pose
+                p, q = pose.p.tolist(), pose.q.tolist()  # Python floats: cheaper than numpy scalars here
+                vx, vy, vz = body.linear_velocity.tolist()
+                wx, wy, wz = body.angular_velocity.tolist()
+                s_ = math.sqrt(vx * vx + vy * vy + vz * vz)
+                w_ = math.sqrt(wx * wx + wy * wy + wz * wz)
+                speed[r, k], spin[r, k] = s_, w_
+                if keep:
+                    states[r].append((np.array(p + q, dtype=np.float64),
+                                      np.stack([np.concatenate([e.pose.p, e.pose.q]) for e in world.shown_entities])
+                                      .astype(np.float64)))
+                if first and k == 0:
+                    # a start inside the part is a collision, whatever its depth and whatever the
+                    # first step made of it: the protocol looks at it before the instability
+                    # bounds (PhysX has contacts once a step has run)
+                    deep0[r] = _contacts(scene, body, world.finger_of, dt)[2]
+                    if deep0[r] < -params["penetration_tolerance"]:
+                        break
+                # a non-finite position, orientation or velocity makes the sum non-finite; the
+                # protocol ends the world at its first step out of bounds
+                if not math.isfinite(sum(p) + sum(q) + s_ + w_) or s_ > params["max_speed"]:
+                    finite[r, k] = math.isfinite(sum(p) + sum(q) + s_ + w_)
+                    speed[r, k + 1:] = np.nan
+                    finite[r, k + 1:] = False
+                    break
+            contacts.append(_contacts(scene, body, world.finger_of, dt))
+        if first:
+            run.initial(ids, deep0)
+            first = False
+        run.motion(ids, speed, spin, finite)
+        art_q = [worlds[w].hand.articulation.qpos for w in ids]
+        art_qd = [worlds[w].hand.articulation.qvel for w in ids]
+        dofs = [worlds[w].finger_dofs for w in ids]
+        check = Check(
+            touching=np.array([c[0] for c in contacts], dtype=bool).reshape(m, 2),
+            force=np.array([c[1] for c in contacts]), deepest=np.array([c[2] for c in contacts]),
+            any_contact=np.array([c[3] for c in contacts], dtype=bool),
+            finger_q=np.array([q[d] for q, d in zip(art_q, dofs)], dtype=np.float64),
+            finger_qd=np.array([q[d] for q, d in zip(art_qd, dofs)], dtype=np.float64),
+            world_from_palm=np.stack([to_matrix(worlds[w].palm.pose) for w in ids]),
+            world_from_object=np.stack([to_matrix(worlds[w].ent.pose) for w in ids]),
+            com=np.stack([_com_world(worlds[w].body) for w in ids]),
+            com_velocity=np.array([worlds[w].body.linear_velocity for w in ids], dtype=np.float64))
+        s = run.step + every - 1
+        run.check(ids, check)
+        if keep:
+            for r, w in enumerate(ids):
+                t = traj[w]
+                for k, (obj_pose, links) in enumerate(states[r]):
+                    t["object"].append(obj_pose)
+                    t["links"].append(links)
+                    t["phase"].append(run.phase_at(int(w), s - every + 1 + k))
+                    t["time"].append((s - every + 2 + k) * dt)
+                t["force"].append((s * dt, float(check.force[r])))
+    outcomes = run.outcomes()
     if keep:
-        out.trajectory = {k: (v if k in ("link_names", "link_boxes") else np.asarray(v)) for k, v in traj.items()}
-    return out
+        for o, t in zip(outcomes, traj):
+            o.trajectory = {k: (v if k in ("link_names", "link_boxes") else np.asarray(v)) for k, v in t.items()}
+    return outcomes
 
 
-def _gone(body, pivot_ahead: np.ndarray, dt: float, g_z: float, reach: float) -> bool:
-    """Whether a free object (no contact now) can no longer come back (PhysX integrates a free
-    body by semi-implicit Euler, as :func:`~..protocol.free_flight_clear` assumes)."""
-    return free_flight_clear(_com_world(body), np.asarray(body.linear_velocity, dtype=np.float64), pivot_ahead, dt,
-                             g_z, reach)
-
-
-class _GripTest:
-    """Whether the grip is set: every finger drive is at its force limit in the closing direction
-    (stiffness x (target - position) - damping x velocity beyond the limit), so moving the target
-    further along its ramp would not change the force the fingers apply."""
-
-    def __init__(self, hand, start_targets, closed):
-        names = [j.name for j in hand.articulation.active_joints]
-        self.art = hand.articulation
-        self.fingers = [(j, names.index(j.name), 1.0 if closed > t0 else -1.0, float(j.stiffness),
-                         float(j.damping), float(j.force_limit)) for j, t0 in zip(hand.fingers, start_targets)]
-
-    def set(self) -> bool:
-        q, qd = self.art.qpos.tolist(), self.art.qvel.tolist()
-        return all(sign * (k * (float(j.get_drive_target()[0]) - q[i]) - d * qd[i]) >= limit
-                   for j, i, sign, k, d, limit in self.fingers)
+def simulate(obj: ObjectModel, gripper: Gripper, object_from_gripper: np.ndarray, width: float,
+             params: dict, protocol: dict, keep_trajectory: bool = False, trial=None) -> Outcome:
+    """One grasp (a batch of one world: :func:`simulate_batch`)."""
+    return simulate_batch(obj, gripper, np.asarray(object_from_gripper)[None], np.array([float(width)]), params,
+                          protocol, trials=None if trial is None else [trial], keep_trajectory=keep_trajectory)[0]
 
 
 def _com_world(body) -> np.ndarray:
@@ -560,16 +535,3 @@ def _contacts(scene, body, finger_of: dict[int, int], dt) -> tuple[list[bool], f
         if imp > 0 or sep <= 1e-4:
             touching[k] = True
     return touching, math.fsum(impulses) / dt, (deepest if math.isfinite(deepest) else 0.0), any_contact
-
-
-def _opening(hand, gripper) -> float:
-    """Distance between the pads' inner faces now (m)."""
-    q = {j.name: float(v) for j, v in zip(hand.articulation.active_joints, hand.articulation.qpos)}
-    if hand.kind == "prismatic":
-        return q["left_finger"] + q["right_finger"]
-    return float(gripper.width_at(0.5 * (q["left_driver"] + q["right_driver"])))
-
-
-def _between(hand, body, gripper) -> bool:
-    """The object's centre of mass lies in the box between the two pads."""
-    return between_pads(gripper, to_matrix(hand.links["palm"].entity.pose), _com_world(body), _opening(hand, gripper))
