@@ -4,6 +4,7 @@ import os
 
 from graspfactory import __version__ as GF_VERSION
 from graspfactory.objects import read_manifest
+from graspfactory.physics.engines import job_resources
 
 wildcard_constraints:
     object=r"[A-Za-z0-9][A-Za-z0-9_.\-]*",
@@ -19,9 +20,8 @@ GRIPPERS = list(config["grippers"])
 # the Kubernetes executor takes any `gpu` key for a GPU pod). A local run needs no --resources for
 # it, since Snakemake limits only the resources its command line gives (README, "Running evaluation
 # where the GPUs are").
-EVALUATE_ENGINE = config["evaluate"].get("engine", "sapien")
-EVALUATE_MJX_DEVICE = (config["evaluate"].get("mjx") or {}).get("device") or "gpu"
-EVALUATE_GPU = {"gpu": 1} if EVALUATE_ENGINE == "mjx" and EVALUATE_MJX_DEVICE.split(":")[0] != "cpu" else {}
+# What each engine asks for is the engines package's (graspfactory.physics.engines.JOBS).
+EVALUATE_THREADS, EVALUATE_GPU = job_resources(config["evaluate"])
 
 
 

@@ -132,11 +132,9 @@ rule evaluate:
         p=section_json("evaluate"),
         seed=config["seed"],
         version=GF_VERSION,
-    # sapien and mujoco: one core per job, so that two objects' jobs run side by side (a SAPIEN job
-    # on 2 worker processes ran at 1.6 times its speed on 1, measured on the hanger: 36.5 s against
-    # 58.4 s, so two 1-core jobs get more done; labels do not depend on the workers). mjx steps on
-    # the GPU (EVALUATE_GPU, common.smk), and two CPU threads are enough to feed it
-    threads: 2 if EVALUATE_ENGINE == "mjx" else 1
+    # per engine (graspfactory.physics.engines.JOBS): one core for sapien and mujoco, two feeding
+    # the GPU for mjx
+    threads: EVALUATE_THREADS
     log:
         "results/logs/evaluate/{gripper}/{object}.log",
     benchmark:

@@ -4,7 +4,7 @@ Export writes, per object, ``grasps/<object_id>.h5`` and its mesh ``meshes/<obje
 ``object/scale`` 1) with the keys ACRONYM's readers use::
 
     grasps/transforms                          (n, 4, 4) object_from_gripper, ACRONYM's gripper frame
-    grasps/qualities/flex/object_in_gripper    (n,) int64 0/1: OUR physics label (SAPIEN), under
+    grasps/qualities/flex/object_in_gripper    (n,) int64 0/1: OUR physics label (graspfactory evaluate), under
                                                ACRONYM's key so that its readers take it unchanged
     grasps/qualities/graspfactory/*            every label and figure of ours (success, failure, ...)
     grasps/width                               (n,) opening each grasp starts from (m)
@@ -106,7 +106,7 @@ def export_acronym(dataset: str | os.PathLike, out: str | os.PathLike, gripper_d
             for k in ("success", "success_probability", "trials", "evaluated", "failure", "nominal_success",
                       "nominal_failure", "failure_phase", *QUALITY_UNITS):
                 _dset(f, f"{gf}/{k}", o.grasps[k][sel])
-            f[gf].attrs["simulator"] = "SAPIEN (graspfactory evaluate)"
+            f[gf].attrs["simulator"] = "graspfactory evaluate (the engine is the run config's evaluate.engine)"
             f[gf].attrs["labels"] = ("success: success_probability >= the config's threshold over `trials` seeded "
                                      "trials; failure: none for a success, else the most frequent failure of its "
                                      "trials; nominal_*, failure_phase and the figures: trial 0 (nominal settings)")
