@@ -206,22 +206,8 @@ def build_parser() -> argparse.ArgumentParser:
     return ap
 
 
-# TRANSITIONAL, to be removed: the command lines of rules planned before the stages moved under
-# `stage` (a Snakemake run parses its rules once, at its start, and may run for an hour).
-_LEGACY_FLAGS = {"--recording": "--out-recording", "--lists": "--out-lists", "--dataset-manifest": "--out-manifest",
-                 "--out-dir": "--out"}
-
-
-def _legacy(argv: list[str]) -> list[str]:
-    if argv and argv[0] in STAGES:
-        return ["stage", argv[0], *(_LEGACY_FLAGS.get(a, a) for a in argv[1:])]
-    if argv and argv[0] == "stats":
-        return [_LEGACY_FLAGS.get(a, a) if a == "--out-dir" else a for a in argv]
-    return argv
-
-
 def main(argv: list[str] | None = None) -> int:
-    args = build_parser().parse_args(_legacy(list(sys.argv[1:] if argv is None else argv)))
+    args = build_parser().parse_args(argv)
     logging.basicConfig(level=logging.DEBUG if args.verbose else logging.INFO,
                         format="%(levelname)s %(name)s: %(message)s", stream=sys.stderr)
     try:
