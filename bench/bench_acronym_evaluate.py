@@ -209,7 +209,7 @@ def _print_breakdown(name: str, b: dict) -> None:
     for band in b["by_contact_on_pad"]:
         if not any(c["n"] for c in band["cells"]):
             continue
-        print(f"  contact on the pad, closed width %g-%g mm: rows |y| from the centre line (mm), columns "
+        print("  contact on the pad, closed width %g-%g mm: rows |y| from the centre line (mm), columns "
               "distance below the fingertip (mm); ours / FleX (n)" % tuple(band["width_mm"]))
         for y0 in Y_BINS[:-1]:
             row = [c for c in band["cells"] if abs(c["y_mm"][0] - y0 * 1e3) < 1e-9]
