@@ -5,6 +5,7 @@ box_model``), never from one another."""
 
 from __future__ import annotations
 
+import hashlib
 import os
 import subprocess
 import sys
@@ -13,14 +14,35 @@ from pathlib import Path
 import numpy as np
 import pytest
 import trimesh
+import yaml
 
 REPO = Path(__file__).resolve().parent.parent
 VALIDATION = Path(os.environ.get("GRASPFACTORY_VALIDATION", REPO.parent / "shared" / "validation"))
 GRIPPERS = REPO / "data" / "grippers"
 
 
+_running: dict = {}
+
+
+def pytest_collection_modifyitems(config, items):
+    """The workflow tests first: their file is the longest (one worker runs a file's tests, in
+    order of collection), so the other worker takes the rest beside it. Stable, so every worker
+    collects the same order."""
+    items.sort(key=lambda item: 0 if item.get_closest_marker("workflow") and "test_workflow" in item.nodeid else 1)
+
+
+@pytest.hookimpl(tryfirst=True)
+def pytest_runtest_setup(item):
+    _running["item"] = item  # before its fixtures: a session fixture's data are asked for by this test
+
+
 def require_validation(*parts: str) -> Path:
-    """A path in ../shared/validation; missing data fails in CI and skips elsewhere."""
+    """A path in ../shared/validation; missing data fails in CI and skips elsewhere. The test that
+    asks (or whose fixture asks) must be marked ``validation``, so that ``-m "not validation"``
+    leaves out every test that reads the external data."""
+    item = _running.get("item")
+    if item is not None and item.get_closest_marker("validation") is None:
+        pytest.fail(f"{item.nodeid} reads validation data ({'/'.join(parts)}) but is not marked validation")
     p = VALIDATION.joinpath(*parts)
     if not p.exists():
         if os.environ.get("CI"):
@@ -93,6 +115,60 @@ def collide_corners(gripper, width) -> np.ndarray:
     return np.stack(sorted(boxes, key=lambda b: tuple(np.round(b.mean(axis=0), 6))))
 
 
+# ------------------------------------------------------------------------------------ recordings
+def read_recording(path) -> dict:
+    """What a recording (.rrd) holds, read back with rerun: ``entities`` (paths, the properties
+    left out), ``static`` (those logged static), ``timelines``, ``frames`` ({entity: {grasp:
+    [sim_time in s, ...]}}, one per row logged on the timelines), ``labels`` ({grasp: {key: value
+    as text}}, parsed from the ``label`` text log) and ``properties`` ({name: value as text})."""
+    import rerun.chunk as rc
+
+    out = {"entities": set(), "static": set(), "timelines": set(), "frames": {}, "labels": {}, "properties": {}}
+    for ch in rc.RrdReader(str(path)).stream().to_chunks():
+        e, rows = ch.entity_path, ch.to_record_batch().to_pydict()
+        if e.startswith("/__properties"):
+            for k, v in rows.items():
+                if k != "rerun.controls.RowId":  # a component column: one row, one value
+                    val = v[0][0] if isinstance(v[0], list) and len(v[0]) == 1 else v[0]
+                    out["properties"][k.split(":", 1)[-1]] = str(val)
+            continue
+        out["entities"].add(e)
+        if ch.is_static:
+            out["static"].add(e)
+            continue
+        out["timelines"] |= set(ch.timeline_names)
+        frames = out["frames"].setdefault(e, {})
+        for g, t in zip(rows["grasp"], rows["sim_time"]):
+            frames.setdefault(int(g), []).append(t.total_seconds())
+        if e == "/label":
+            for g, text in zip(rows["grasp"], rows["TextLog:text"]):
+                out["labels"][int(g)] = dict(kv.split("=", 1) for kv in text[0].split(", "))
+    return out
+
+
+def check_grasp_recording(path, grasp: int, success: bool, failure: str | None = None,
+                          simulated: bool = True) -> dict:
+    """One recorded grasp, read back: its label (success, and failure where given) under
+    ``grasp``; if ``simulated``, the object's mesh (static), the object's and every hand link's
+    poses on the same frames from after the start, and the links' boxes; if not (a trial the
+    table blocks), the label alone."""
+    rec = read_recording(path)
+    label = rec["labels"].get(int(grasp))
+    assert label is not None and label["success"] == str(bool(success)), (path, rec["labels"])
+    assert failure is None or label["failure"] == failure, (path, label)
+    frames = rec["frames"]
+    if not simulated:
+        assert int(grasp) not in frames.get("/world/object", {}), path
+        return rec
+    links = {e.split("/")[3] for e in rec["entities"] if e.startswith("/world/hand/")}
+    assert "palm" in links and len(links) >= 3 and "/world/object/mesh" in rec["static"], rec["entities"]
+    assert {f"/world/hand/{k}/boxes" for k in links} <= rec["entities"]
+    t = frames["/world/object"][int(grasp)]
+    assert len(t) > 50 and t == sorted(t) and 0 < t[0] < t[-1], len(t)  # a trajectory, not a pose
+    assert all(frames[f"/world/hand/{k}"][int(grasp)] == t for k in links)
+    return rec
+
+
 # ------------------------------------------------------------------------------------- Snakemake
 SNAKEMAKE = [sys.executable, "-m", "snakemake", "-s", str(REPO / "Snakefile")]
 #: the venv's bin first, so that the rules' ``graspfactory`` is this checkout's
@@ -105,3 +181,87 @@ def snakemake(args, cwd, check=True, **kw) -> subprocess.CompletedProcess:
     if check and p.returncode != 0:
         raise AssertionError(f"snakemake {args} failed:\n{p.stdout[-4000:]}\n{p.stderr[-4000:]}")
     return p
+
+
+# ------------------------------------------------------------------------- the tiny workflow
+TINY = ["kingpin_nut", "wedge"]
+#: the tiny run's physics: a light part and slippery pads, so that the wedge's labels are decided
+#: by its geometry beyond doubt (see write_wedge)
+FRICTION, MASS = 0.05, 0.05
+WEDGE_HALF_ANGLE = np.deg2rad(6.0)
+EVALUATED = 12  # representatives evaluated per object and gripper
+TRIALS = 3  # trials per evaluated grasp (the robust label)
+
+
+def write_wedge(path: Path) -> Path:
+    """A prism (mm) built to have both successes and failures, each beyond doubt.
+
+    Its cross-section is a trapezoid, 52 mm wide at y = -20 mm and narrower at y = +20 mm: two
+    parallel faces (y = +-20 mm) and two legs that lean 6 degrees from the y axis (their normals 6
+    degrees from the x axis), so that the legs' normals are 12 degrees from opposite (inside the sampler's 15 degree cone). Extruded
+    50 mm along z, so the end caps are parallel too. At friction 0.05 (tan 2.9 degrees):
+    - across parallel faces the pads hold 2 mu F = 7 N (Panda) against 0.5 N of weight: success;
+    - across the legs each pad's push leans 6 degrees, beyond the friction cone, so the squeeze
+      drives the part towards its wide side with 2 F (sin 6 - mu cos 6), about 8 N: it shoots
+      out of the hand unless that side faces the palm, which then stops it.
+    """
+    a0, h, length = 0.026, 0.020, 0.050
+    a1 = a0 - 2 * h * np.tan(WEDGE_HALF_ANGLE)
+    corners = [(x, y, z) for x, y in ((-a0, -h), (a0, -h), (a1, h), (-a1, h)) for z in (-length / 2, length / 2)]
+    trimesh.convex.convex_hull(np.array(corners) * 1000.0).export(path)
+    return path
+
+
+def tiny_workdir(path: Path, objects: list[str] = TINY) -> Path:
+    """A working directory with a 3-object manifest (one of them rejected by repair) and a small
+    config. Reads validation data: the test that calls it is marked ``validation``."""
+    from graspfactory.store import file_sha256
+
+    path.mkdir(parents=True, exist_ok=True)
+    rows = ["object_id\tpath\tsha256\tunits\tsource\tlicense"]
+    for oid in objects:
+        f = write_wedge(path / "wedge.stl") if oid == "wedge" else REPO / "data" / "objects" / f"{oid}.stl"
+        rows.append(f"{oid}\t{f}\t{file_sha256(f)}\tmm\tgraspfactory\tCC0-1.0")
+    # repair turns it away: at most 5% new surface (repair.max_new_surface_fraction below), and its
+    # hole patches are 10% (light fixes) and 19% (remesh) of its area
+    bad = require_validation("thingi10k-defects", "holes", "42722.stl")
+    rows.append(f"holey\t{bad}\t{file_sha256(bad)}\tmm\tThingi10K\tsee THIRD_PARTY_LICENSES.md")
+    (path / "objects.tsv").write_text("\n".join(rows) + "\n")
+    cfg = {
+        "seed": 3,
+        "manifest": "objects.tsv",  # relative: the config (kept in the dataset) is the same in every directory
+        "gripper_dir": str(REPO / "data" / "grippers"),
+        "repair": {"max_new_surface_fraction": 0.05},
+        "sample": {"points": 120},
+        "cluster": {"n_clusters": {"franka_panda": 40, "robotiq_2f85": 60}},
+        "decompose": {"resolution": 500, "mcts_iterations": 20},
+        "evaluate": {"max_grasps": {"franka_panda": EVALUATED, "robotiq_2f85": EVALUATED}, "record_per_reason": 1,
+                     "friction": FRICTION, "mass": MASS, "robust": {"trials": TRIALS}},
+    }
+    (path / "config.yaml").write_text(yaml.safe_dump(cfg))
+    return path
+
+
+def artifact_digests(workdir: Path) -> dict[str, str]:
+    """sha256 of every file of every artifact (stores and the report). Recordings (.rrd) are not
+    byte-reproducible (rerun writes its own ids and times) and are compared by existence only;
+    audit's recordings (``*.audit-*.rrd``, written on demand beside a store) are no artifact."""
+    out = {}
+    for sub in ("results/objects", "results/grasps", "results/report", "results/dataset"):
+        for p in sorted((workdir / sub).rglob("*")):
+            if p.suffix == ".rrd":
+                if ".audit-" not in p.name:
+                    out[str(p.relative_to(workdir))] = "recording"
+            elif p.is_file():
+                out[str(p.relative_to(workdir))] = hashlib.sha256(p.read_bytes()).hexdigest()
+    return out
+
+
+@pytest.fixture(scope="session")
+def tiny_run(tmp_path_factory):
+    """ONE full run of the tiny workflow (2 cores), shared by every test that reads it: (working
+    directory, artifact digests). A test that reruns part of it in place must leave the same bytes
+    (and says so); one that changes the config works on a copy."""
+    wd = tiny_workdir(tmp_path_factory.mktemp("wf") / "a")
+    snakemake(["--cores", "2"], wd)
+    return wd, artifact_digests(wd)

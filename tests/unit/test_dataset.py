@@ -168,6 +168,7 @@ def test_split_is_stable_seeded_and_in_proportion():
         split.check_fractions({"train": 0.5, "val": 0.2, "test": 0.2})
 
 
+@pytest.mark.validation
 def test_stats_tables_summary_and_byte_stable_plots(tmp_path):
     root = make_results(tmp_path / "results", {"a": (30, 5), "b": (10, 2), "c": (20, 0)}, rejected=["bad"])
     do_merge(root, ["a", "bad", "b", "c"], tmp_path / "ds")
@@ -213,6 +214,7 @@ def imported(acronym_files, tmp_path_factory):
     return out
 
 
+@pytest.mark.validation
 def test_acronym_import_then_export_gives_the_same_transforms_and_labels(acronym_files, imported, tmp_path):
     ds = graspfactory.load(imported)
     ds.check()
@@ -233,6 +235,7 @@ def test_acronym_import_then_export_gives_the_same_transforms_and_labels(acronym
     assert o.evaluated.all() and set(np.unique(o.grasps["failure"])) <= {0, UNSPECIFIED}
 
 
+@pytest.mark.validation
 def test_our_export_has_the_keys_and_shapes_acronyms_readers_expect(acronym_files, tmp_path):
     root = make_results(tmp_path / "results", {"a": (30, 5), "b": (10, 2)})
     do_merge(root, ["a", "b"], tmp_path / "ds")
@@ -270,6 +273,7 @@ def test_our_export_has_the_keys_and_shapes_acronyms_readers_expect(acronym_file
     assert np.any((ps > 0) & (ps < 1))  # not turned into 0 / 1
 
 
+@pytest.mark.validation
 def test_acronym_frame_conversion_with_an_offset_gripper(acronym_files, tmp_path):
     gdir = tmp_path / "franka_panda"
     shutil.copytree(REPO / "data/grippers/franka_panda", gdir)
@@ -288,6 +292,7 @@ def test_acronym_frame_conversion_with_an_offset_gripper(acronym_files, tmp_path
         assert np.allclose(f["grasps/transforms"][()], theirs, atol=1e-12)
 
 
+@pytest.mark.validation
 def test_acronym_grasps_imported_into_our_frame_fit_our_panda(imported):
     """The frame on data: ACRONYM's grasps, in our frame, are collision-free for our Panda model and
     hold the object between the pads (a wrong offset or axis breaks both)."""
@@ -308,6 +313,7 @@ def test_acronym_grasps_imported_into_our_frame_fit_our_panda(imported):
 
 # --- training -----------------------------------------------------------------------------------------
 
+@pytest.mark.validation
 def test_torch_dataset_items_are_seeded_surface_points_and_successful_grasps(imported):
     torch = pytest.importorskip("torch")
     from graspfactory.dataset.training import GraspDataset, sample_item

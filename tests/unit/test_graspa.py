@@ -38,6 +38,7 @@ def _gripper_from_simox_root() -> np.ndarray:
     return np.linalg.inv(root_from_tcp @ graspa.simox_tcp_from_gripper())
 
 
+@pytest.mark.validation
 def test_simox_tcp_maps_onto_our_tcp(panda):
     nodes = {n.attrib["name"]: n for n in _simox().findall("RobotNode")}
     tcp_mm = _translation_mm(nodes["panda_tcp"])
@@ -50,6 +51,7 @@ def test_simox_tcp_maps_onto_our_tcp(panda):
     assert abs(p[2] - float(panda.tcp_z(panda.max_width))) < half
 
 
+@pytest.mark.validation
 def test_simox_fingers_close_along_our_x(panda):
     G = _gripper_from_simox_root()
     fingers = [n for n in _simox().findall("RobotNode") if n.attrib["name"].startswith("hand_finger_")]
@@ -82,6 +84,7 @@ def _wrl_points(path) -> np.ndarray:
     return np.array(vals).reshape(-1, 3)
 
 
+@pytest.mark.validation
 def test_simox_hand_body_matches_our_palm(panda):
     pts = _wrl_points(require_validation("graspa", "gripper", "iv_8contacts", "hand.wrl"))  # metres, root frame
     G = _gripper_from_simox_root()
@@ -104,6 +107,7 @@ def test_simox_hand_body_matches_our_palm(panda):
     assert not np.allclose(wrong.max(0), hi, atol=0.002)
 
 
+@pytest.mark.validation
 def test_reads_every_run():
     root = require_validation("graspa")
     g = graspa.read_graspa(root)
@@ -131,6 +135,7 @@ def _between_rates(root, panda, tcp_from_gripper):
     return meets[g.grasped].mean(), fits[g.grasped].mean()
 
 
+@pytest.mark.validation
 def test_lifted_grasps_hold_the_object_between_our_pads(panda):
     """The real robot lifted these: in our frame the closing line through the TCP must meet the
     object, and the object must lie between the open pads, for a clear majority; a wrong hand
@@ -166,6 +171,7 @@ def test_geometric_tests_on_boxes(panda):
     assert graspa.closing_line_meets(wide, poses[:1], tcp_z, half).tolist() == [True]
 
 
+@pytest.mark.validation
 def test_each_object_rests_on_its_table_plane():
     """The table under each object of every layout, in the object's frame: the layout's up axis,
     through the object's lowest point. Back in the layout frame it is horizontal, at most a few

@@ -12,13 +12,92 @@ from graspfactory.mesh.repair import RESOLUTION_BACKOFF, STEPS, repair
 from graspfactory.objects import load_mesh_file
 
 
+# ------------------------------------------------------------------ Thingi10K, a dozen of its 160
+#: The Thingi10K meshes repaired here; bench/bench_mesh.py sweeps all 160. Chosen by a rule, not by
+#: whether they pass: sorted by (defect class, id), (1) the first mesh of each of the 8 defect
+#: classes, then (2) for each repair path (repair_paths) that some of the 160 take and no mesh
+#: chosen so far does, in the order of PATHS, the one the sweep repaired fastest among those that
+#: take it. Each mesh with every path it takes, as a sweep of all 160 at a1eafb2 found them (a
+#: change to the repair that moves a mesh to another path fails here and says which).
+THINGI = {
+    "clean/37620.stl": {"kept"},
+    "complex/100728.stl": {"kept"},
+    "fragmented/1004825.stl": {"light", "light: inside-out bodies turned", "light: winding alone"},
+    "holes/100036.stl": {"light", "light: MeshFix", "light: bodies of no volume dropped"},
+    "many_small_holes/100072.stl": {"kept"},
+    "multiple_components/132444.stl": {"kept"},
+    "non_manifold/101951.stl": {"light", "light: winding alone"},
+    "self_intersecting/100728.stl": {"kept"},
+    "non_manifold/61459.stl": {"light", "light: close vertices merged", "light: winding alone"},
+    "many_small_holes/59849.stl": {"light", "light: MeshFix", "light: cavities kept"},
+    "holes/73338.stl": {"remesh", "remesh: vertices held back"},
+    "holes/55581.stl": {"rejected", "rejected after light", "rejected after remesh"},
+}
+#: every path one of the 160 takes (the sweep at a1eafb2), in the order the rule goes through them
+PATHS = (
+    "kept",
+    "light",
+    "light: winding alone",
+    "light: close vertices merged",
+    "light: MeshFix",
+    "light: bodies of no volume dropped",
+    "light: inside-out bodies turned",
+    "light: cavities kept",
+    "remesh",
+    "remesh: vertices held back",
+    "rejected",
+    "rejected after light",
+    "rejected after remesh",
+)
+
+
+def repair_paths(mesh, result) -> set[str]:
+    """The paths the repair took on ``mesh``: its step, and within it what it did. ``result`` is
+    repair's (mesh, record) or its Rejection."""
+    if isinstance(result, Rejection):
+        return {"rejected"} | {f"rejected after {t['step']}" for t in result.record["steps_tried"]}
+    out, rec = result
+    paths = {rec["step"]}
+    if rec["step"] == "light":
+        fixes = rec["light_fixes"]
+        if any(f.startswith("merged") for f in fixes):
+            paths.add("light: close vertices merged")
+        if any(f.startswith("MeshFix: holes filled") for f in fixes):
+            paths.add("light: MeshFix" + (" cleaned" if any("removed and refilled" in f for f in fixes) else ""))
+        else:
+            paths.add("light: winding alone")
+        if rec.get("bodies_dropped"):
+            paths.add("light: bodies of no volume dropped")
+        if body_problems(mesh)["inside_out"]:
+            paths.add("light: inside-out bodies turned")
+        if body_problems(out)["cavities"]:
+            paths.add("light: cavities kept")
+    if rec["step"] == "remesh":
+        r = rec["remesh"]
+        if len(r["attempts"]) > 1:
+            paths.add("remesh: coarser cells")
+        if r["vertices_held_back"]:
+            paths.add("remesh: vertices held back")
+        if r["vertices_over_holes"]:
+            paths.add("remesh: new surface over holes")
+    return paths
+
+
 def _thingi():
-    root = VALIDATION / "thingi10k-defects"
-    if not root.exists():
+    if not (VALIDATION / "thingi10k-defects").exists():
         # one case that calls require_validation: it fails under CI and skips elsewhere, like every
         # other validation-data check (a skip mark here would skip under CI too)
         return [pytest.param(None, id="no-validation-data")]
-    return [pytest.param(p, id=f"{p.parent.name}/{p.name}") for p in sorted(root.glob("*/*.stl"))]
+    return [pytest.param(name, id=name) for name in THINGI]
+
+
+@pytest.mark.validation
+def test_the_chosen_meshes_cover_every_defect_class_and_repair_path():
+    root = require_validation("thingi10k-defects")
+    classes = json.loads((root / "index.json").read_text())["categories"]
+    assert {name.split("/")[0] for name in THINGI} == set(classes) == {p.name for p in root.iterdir() if p.is_dir()}
+    assert set().union(*THINGI.values()) == set(PATHS)
+    assert len(THINGI) <= 14
 
 
 def _within_bounds(mesh, out, rec, p):
@@ -34,17 +113,20 @@ def _within_bounds(mesh, out, rec, p):
     assert growth <= p["max_bbox_growth_mm"] or "new surface" in rec["bbox_growth_why"]
 
 
-@pytest.mark.parametrize("path", _thingi())
-def test_thingi10k_defects_come_out_watertight_and_close_or_are_rejected(path, config):
-    require_validation("thingi10k-defects")
+@pytest.mark.validation
+@pytest.mark.parametrize("name", _thingi())
+def test_thingi10k_defects_come_out_watertight_and_close_or_are_rejected(name, config):
+    path = require_validation("thingi10k-defects", *(name or "").split("/"))
     mesh, _ = load_mesh_file(path, 0.001, path.stem)
     p = config["repair"]
     try:
         out, rec = repair(mesh, p, path.stem, 7, np.random.default_rng(0))
     except Rejection as e:
+        assert repair_paths(mesh, e) == THINGI[name]
         assert e.stage == "repair" and e.object_id == path.stem and e.reason
         assert e.record["steps_tried"] and all(t["problems"] for t in e.record["steps_tried"])
         return
+    assert repair_paths(mesh, (out, rec)) == THINGI[name]
     _within_bounds(mesh, out, rec, p)
     assert (rec["step"] == "kept") == is_closed_manifold(mesh)
     # independent re-measure of closeness with another sample
@@ -59,6 +141,7 @@ def test_thingi10k_defects_come_out_watertight_and_close_or_are_rejected(path, c
     assert drec["distance_to_input"]["hausdorff_rel"] <= config["decimate"]["max_hausdorff_rel"]
 
 
+@pytest.mark.validation
 def test_most_thingi10k_defects_are_repaired(config):
     """The cascade works on defective meshes: nearly all come out, open inputs are never kept."""
     root = require_validation("thingi10k-defects")
@@ -175,6 +258,7 @@ def test_an_open_sheet_is_rejected_with_object_stage_reason_and_figures(config):
     assert len(e.value.record["remesh"]["attempts"]) == len(RESOLUTION_BACKOFF)
 
 
+@pytest.mark.validation
 def test_abc_part_is_unchanged_by_repair(config):
     root = require_validation("abc")
     for f in sorted(root.glob("*.step")) + sorted(root.glob("*.stl")):
@@ -184,6 +268,7 @@ def test_abc_part_is_unchanged_by_repair(config):
         assert np.array_equal(out.vertices, mesh.vertices) and np.array_equal(out.faces, mesh.faces)
 
 
+@pytest.mark.validation
 def test_repair_is_deterministic(config):
     # 100037: repaired by the light step (100036, the first of the class, is rejected since #17's
     # per-body check: its sheet cannot be dropped, and the remesh grows its box at sharp edges)
@@ -272,6 +357,8 @@ def test_light_step_drops_bodies_of_no_volume_and_turns_inside_out_bodies(config
     assert any("dropped 1 bodies of no volume" in f for f in rec["light_fixes"])
 
 
+@pytest.mark.validation
+@pytest.mark.slow  # 40 s on 2 cores
 def test_49886s_sheets_do_not_pass_the_light_step(config):
     """Thingi10K 49886: MeshFix closes its two open sheets as two layers back to back; the light
     step drops them (and says so), which takes 2.6% of the input's surface away, one sheet 5.9 mm
@@ -317,6 +404,7 @@ def test_vertices_held_back_at_sharp_edges_are_checked_not_new_surface(config):
     assert "bounding box grows" in e.value.reason
 
 
+@pytest.mark.validation
 def test_dropped_sheets_pass_the_light_step_on_the_shape_checks(config):
     """Thingi10K 42293: MeshFix closes its two open sheets (1.8% of the input's surface, up to 2 mm
     from the rest) as two layers back to back. A zero-thickness sheet encloses no solid: the light
@@ -339,6 +427,8 @@ def test_dropped_sheets_pass_the_light_step_on_the_shape_checks(config):
     assert rec["distance_on_input"]["hausdorff_m"] > 1e-3
 
 
+@pytest.mark.validation
+@pytest.mark.slow  # 12 s on 2 cores
 def test_held_back_vertices_slide_onto_sharp_edges(config):
     """Thingi10K 771610 goes to the remesh (MeshFix's cleaning moves 9% of its surface). At a sharp
     edge of its base, two vertices' own closest points would fold their triangles, so the

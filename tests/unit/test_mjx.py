@@ -1,9 +1,9 @@
 """The MJX engine against the MuJoCo C engine on boxes (JAX's CPU backend).
 
-Each gripper's model compiles once here (about 40 s each on a loaded 2-core CPU; a batch of
-four then runs its 300 steps in about 3 s), and the batch-independence test compiles once more
-for its batch of one; the protocol is shortened (the same for both engines) to keep the runs
-short."""
+Each gripper's model compiles once here for a batch of four (about 40 s each on a loaded 2-core
+CPU; the batch then runs its 300 steps in about 3 s), and the shape-class test once more for
+its class of four parts; every other run reuses a compile. The protocol is shortened (the same
+for both engines) to keep the runs short."""
 
 import dataclasses
 
@@ -11,6 +11,8 @@ import numpy as np
 import pytest
 
 pytest.importorskip("mujoco.mjx")
+
+pytestmark = pytest.mark.slow  # each compile takes about 40 s on 2 cores
 
 from graspfactory.physics.engines import mjx as engine  # noqa: E402
 from graspfactory.physics.engines import mujoco as c_engine  # noqa: E402
@@ -103,28 +105,27 @@ def _same(a, b) -> bool:
 
 
 def test_a_grasp_does_not_depend_on_its_batch(runs, params, panda):
-    """The second grasp alone (a batch of one: its own compile) gets the label it got as the
-    second world of four, with nearly the same figures; a second run of the same batch, from the
-    compiled cache, gives the same outcome to the bit."""
+    """The batch in another order (the same compile: the same shape class and batch size) gives
+    every grasp the outcome it got in the first order, to the bit; a second run, from the
+    compiled cache, with the states kept, gives the same outcomes and a trajectory of every step.
+    (A batch of one is another compile, whose XLA code rounds differently from a batch of four:
+    measured, closed width 4e-7 m, slip 6e-7 m, mean force 0.1 N of 127, the same labels.)"""
     obj = box_model()
     poses, widths, trials = grasps(panda)
     prot = short(protocol_for(params, panda))
-    in_batch = runs("franka_panda")[1][1]
-    alone = engine.simulate_batch(obj, panda, poses[1:2], widths[1:2], params, prot, trials[1:2])[0]
-    assert engine.last_timing["compile_s"] > 0
-    assert (alone.success, alone.failure, alone.failure_phase, alone.contact_duration) == \
-        (in_batch.success, in_batch.failure, in_batch.failure_phase, in_batch.contact_duration)
-    # not to the bit: XLA's CPU code for a batch of one rounds differently from a batch of four
-    # (measured: closed width 4e-7 m, slip 6e-7 m, mean force 0.1 N of 127, the box's turn
-    # 0.3 mrad of 3 mrad), so the same labels and nearly the same figures
-    assert alone.closed_width == pytest.approx(in_batch.closed_width, abs=1e-5)
-    assert alone.slip_translation == pytest.approx(in_batch.slip_translation, abs=1e-4)
-    assert alone.mean_contact_force == pytest.approx(in_batch.mean_contact_force, rel=0.01)
-    again = engine.simulate_batch(obj, panda, poses[1:2], widths[1:2], params, prot, trials[1:2],
-                                  keep_trajectory=True)[0]
+    first = runs("franka_panda")[1]
+    order = [1, 3, 0, 2]
+    moved = engine.simulate_batch(obj, panda, poses[order], widths[order], params, prot, [trials[i] for i in order])
+    assert engine.last_timing["compile_s"] == 0.0  # the first order's compile
+    for r, i in enumerate(order):
+        assert _same(moved[r], first[i]), (i, moved[r], first[i])
+    again = engine.simulate_batch(obj, panda, poses[order], widths[order], params, prot, [trials[i] for i in order],
+                                  keep_trajectory=True)
     assert engine.last_timing["compile_s"] == 0.0  # cached: the recording comes from the same compile
-    t, again.trajectory = again.trajectory, {}
-    assert _same(again, alone), (again, alone)
+    t = again[0].trajectory
+    for o in again:
+        o.trajectory = {}
+    assert all(_same(x, y) for x, y in zip(again, moved))
     steps = engine.last_timing["steps"]
     assert len(t["time"]) == len(t["phase"]) == len(t["object"]) == steps and t["time"][-1] == pytest.approx(
         steps * c_engine.settings(params)["dt"])

@@ -7,7 +7,7 @@ import trimesh
 
 pytest.importorskip("mujoco")
 
-from conftest import box_model, face_grasp  # noqa: E402
+from conftest import box_model, check_grasp_recording, face_grasp  # noqa: E402
 
 from graspfactory.physics.engines import mujoco as engine  # noqa: E402
 from graspfactory.physics.protocol import squeeze_force  # noqa: E402
@@ -134,9 +134,10 @@ def test_robust_trials_through_evaluate_grasps_and_a_recording(tmp_path, panda, 
     assert len(t["time"]) == len(t["object"]) == len(t["links"]) == len(t["phase"]) > 100
     assert t["link_names"][0] == "palm" and len(t["link_boxes"]) == len(t["link_names"])
     rec = Recorder(str(tmp_path / "r.rrd"), "box", panda.name, obj.vertices, obj.faces, {"engine": "mujoco"})
-    rec.log_grasp(3, {"success": again.success}, t)
+    rec.log_grasp(3, {"success": again.success, "failure": again.failure}, t)
     rec.close()
-    assert (tmp_path / "r.rrd").stat().st_size > 0
+    read = check_grasp_recording(tmp_path / "r.rrd", 3, again.success, again.failure)
+    assert len(read["frames"]["/world/object"][3]) == len(t["time"])  # every state went in
 
 
 @pytest.mark.parametrize("grip", ["panda", "robotiq"])

@@ -23,6 +23,7 @@ def test_default_manifest_is_valid_and_matches_files():
         assert info["geometries"] == 1
 
 
+@pytest.mark.validation
 def test_abc_step_and_stl_give_the_same_part_in_metres():
     step = require_validation("abc", "00000050_80d90bfdd2e74e709956122a_step_000.step")
     stl = require_validation("abc", "00000050_80d90bfdd2e74e709956122a_trimesh_000.stl")
@@ -36,6 +37,7 @@ def test_abc_step_and_stl_give_the_same_part_in_metres():
     assert d["hausdorff_rel"] < 0.01 and d["chamfer_rel"] < 0.001
 
 
+@pytest.mark.validation
 def test_step_with_wrong_units_is_refused():
     step = require_validation("abc", "00000050_80d90bfdd2e74e709956122a_step_000.step")
     with pytest.raises(StageError, match="import.*auto"):
@@ -90,6 +92,7 @@ def test_broken_files_are_rejected_naming_the_file(tmp_path, name, text):
     assert name in e.value.reason and ("cannot read" in e.value.reason or "no triangles" in e.value.reason)
 
 
+@pytest.mark.validation
 def test_environment_faults_fail_loudly_not_as_rejections(tmp_path, monkeypatch):
     """No memory, a missing reader or a full disk is not the file's fault: the job fails with the
     object, the stage and the reason instead of ending green with a rejected object."""

@@ -9,7 +9,9 @@ from graspfactory.physics.protocol import ObjectModel
 from graspfactory.physics.protocol import squeeze_force
 from graspfactory.physics.stages import evaluate_grasps, outcome_dict, protocol_for
 
-from conftest import box_model, face_grasp
+from conftest import box_model, check_grasp_recording, face_grasp
+from graspfactory.physics.labels import FAILURES
+from graspfactory.store import read_arrays
 
 
 @pytest.fixture(scope="module")
@@ -327,10 +329,11 @@ def test_audit_of_an_evaluate_grasps_store(tmp_path, panda):
     store = tmp_path / "eval.zarr"
     evaluate_external(grasps=str(tmp_path / "preds.npz"), mesh=str(mesh), gripper=panda.path.parent, out=store,
                       units="mm", mass=0.2)
+    a = read_arrays(store)
     for grasp in (0, 1):
         out = tmp_path / f"audit-{grasp}.rrd"
         assert audit(str(store), grasp, out=str(out))
-        assert out.stat().st_size > 0
+        check_grasp_recording(out, grasp, bool(a["trial_success"][grasp, 0]), FAILURES[int(a["trial_failure"][grasp, 0])])
     # every trial of the robust label replays from its stored settings (the default config runs
     # 5 trials per grasp; trial 3 is perturbed in friction, mass, grip force and pose)
     k = zarr.open_array(str(store / "trial_success"), mode="r").shape[1]
@@ -423,7 +426,9 @@ def test_evaluate_grasps_with_the_table_the_object_stood_on_and_its_audit(tmp_pa
     for grasp in (0, 1):
         for trial in range(k):
             rec = tmp_path / f"g{grasp}t{trial}.rrd"
-            assert audit(str(store), grasp, out=str(rec), trial=trial) and rec.stat().st_size > 0
+            assert audit(str(store), grasp, out=str(rec), trial=trial)
+            check_grasp_recording(rec, grasp, bool(a["trial_success"][grasp, trial]),
+                                  FAILURES[int(a["trial_failure"][grasp, trial])], simulated=grasp == 0)
     np.savez(tmp_path / "bad.npz", poses=pose[None], support=np.array([0.0, 0.0, 2.0, 0.0]))
     with pytest.raises(ValueError, match=r"bad.npz: support normals must be unit vectors"):
         read_grasp_file(tmp_path / "bad.npz", panda.max_width)

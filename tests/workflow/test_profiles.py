@@ -10,8 +10,7 @@ import subprocess
 import pytest
 import yaml
 
-from conftest import REPO
-from test_workflow import ENV, SNAKEMAKE
+from conftest import ENV, REPO, SNAKEMAKE
 
 
 def test_every_profile_is_valid_yaml():
@@ -57,6 +56,7 @@ def slurm_dry_run(wd, config: dict) -> str:
     return out
 
 
+@pytest.mark.workflow  # a Snakemake dry run of the default objects
 def test_slurm_dry_run_plans_the_whole_dag_in_object_groups(tmp_path):
     out = slurm_dry_run(tmp_path, {})
     check_plan(out)
@@ -84,6 +84,7 @@ class PlannedJob:
         self.resources = Resources({k: int(v) if v.isdigit() else v for k, v in resources.items()})
 
 
+@pytest.mark.workflow  # a Snakemake dry run of the default objects
 @pytest.mark.parametrize("mjx, on_gpu", [({}, True), ({"device": "cpu"}, False)], ids=["mjx", "mjx-on-cpu"])
 def test_slurm_puts_evaluate_on_the_gpu_partition_with_mjx_and_everything_else_on_cpus(tmp_path, mjx, on_gpu):
     """With evaluate.engine: mjx (on JAX's default device, a GPU where there is one) each evaluate job
@@ -119,6 +120,7 @@ def test_kubernetes_profile_names_the_gpu_maker_for_evaluate():
     assert "gpu" not in profile.get("default-resources", {})
 
 
+@pytest.mark.workflow  # a Snakemake dry run of the default objects
 def test_kubernetes_dry_run_plans_the_whole_dag_through_storage(tmp_path):
     """Pods share no file system: every file goes through the fs storage plugin under its prefix
     (here a folder standing for the persistent volume), the objects and grippers included."""
