@@ -28,7 +28,7 @@ def pytest_collection_modifyitems(config, items):
     """The workflow tests first: their file is the longest (one worker runs a file's tests, in
     order of collection), so the other worker takes the rest beside it. Stable, so every worker
     collects the same order."""
-    items.sort(key=lambda item: 0 if item.get_closest_marker("workflow") and "test_workflow" in item.nodeid else 1)
+    items.sort(key=lambda item: "test_workflow.py::" not in item.nodeid)
 
 
 @pytest.hookimpl(tryfirst=True)

@@ -43,7 +43,7 @@ from scipy.spatial.transform import Rotation
 
 from ...grippers import Gripper
 from ..hand import LINK_INERTIA, VIRTUAL_MASS, HandModel, hand_model
-from ..protocol import (VIRTUAL, BatchRun, Check, ObjectModel, Outcome, bar_radius, finger_force_limit, open_width, part_density, per_gripper, world_from_gripper_start)
+from ..protocol import (VIRTUAL, BatchRun, Check, ObjectModel, Outcome, open_width, part_density, per_gripper, world_from_gripper_start)
 from ..robust import NOMINAL, apply
 
 #: the collision group 2 bit every hand shape of a fitted linkage carries (no self-collision)
@@ -319,7 +319,6 @@ class _World:
         self.finger_dofs = [names.index(j.name) for j in self.hand.fingers]
         #: the finger drives' start targets as PhysX holds them (float32)
         self.start_q = [float(j.get_drive_target()[0]) for j in self.hand.fingers]
-        self.limit = finger_force_limit(g, self.opened)
         self.palm = self.hand.links["palm"].entity
         self.gravity = False
         self.fingers_closed = False
@@ -376,13 +375,12 @@ def _run_group(obj: ObjectModel, gripper: Gripper, task: tuple, params: dict, pr
     dt, every = float(params["dt"]), max(1, int(params["check_every"]))
     worlds = [_World(obj, gripper, poses[i], float(widths[i]), params, trials[i], keep) for i in range(n)]
     w0 = worlds[0]
-    kin = gripper.spec["kinematics"]
-    r2 = 1.0 if kin["type"] == "prismatic" else bar_radius(gripper) ** 2
-    gains = (float(params["finger_stiffness"]) * r2, float(params["finger_damping"]) * r2)
+    drive = w0.hand.model.finger_drive  # the gains the finger drives were built with (hand.py)
     com0 = w0.com_local()
     obj_radius = max(float(np.linalg.norm(h - com0, axis=1).max()) for h in obj.hulls)
-    run = BatchRun(gripper, params, protocol, dt, every, np.array([w.start_q for w in worlds]), gains,
-                   np.array([w.limit for w in worlds]), obj_radius)
+    run = BatchRun(gripper, params, protocol, dt, every, np.array([w.start_q for w in worlds]),
+                   (float(drive.stiffness), float(drive.damping)),
+                   np.array([w.hand.model.finger_drive.force_limit for w in worlds]), obj_radius)
     # per move step, only the virtual joints whose target ever changes are set (the others keep 0)
     moving = [k for k, name in enumerate(VIRTUAL) if np.any(run.moves[:, k] != 0)]
     traj = [{"object": [], "links": [], "phase": [], "time": [], "force": [], "link_names": w.shown,
