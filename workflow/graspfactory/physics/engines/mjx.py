@@ -317,8 +317,7 @@ class _Static:
 
         self.obj = lay.obj_body
         self.palm = lay.palm_body
-        pads = ("left_pad", "right_pad") if lay.four_bar else ("left_finger", "right_finger")
-        self.pads = [mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_BODY, p) for p in pads]
+        self.pads = [mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_BODY, p) for p in lay.pads]
         self.geom_body = np.asarray(m.geom_bodyid, dtype=np.int32)
         # hand bodies: the palm's subtree
         hand = np.zeros(m.nbody, dtype=bool)

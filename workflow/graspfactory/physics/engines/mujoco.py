@@ -49,8 +49,8 @@ import numpy as np
 from scipy.spatial.transform import Rotation
 
 from ...grippers import Gripper
-from ..hand import hand_model, link_boxes, start_positions
-from ..protocol import (VIRTUAL, BatchRun, Check, ObjectModel, Outcome, finger_force_limit, open_width,
+from ..hand import HandModel, hand_model, link_boxes, start_positions
+from ..protocol import (BatchRun, Check, ObjectModel, Outcome, finger_force_limit, open_width,
                         world_from_gripper_start)
 from ..robust import NOMINAL, apply
 from . import EngineModelError
@@ -209,17 +209,15 @@ def model_xml(obj: ObjectModel, gripper: Gripper, params: dict, sensors: bool = 
 class Layout:
     """Indices into the model's qpos, bodies, geoms, actuators and sensordata."""
 
-    def __init__(self, m, gripper: Gripper):
+    def __init__(self, m, hand: HandModel):
         import mujoco
 
-        self.four_bar = gripper.spec["kinematics"]["type"] != "prismatic"
-        self.fingers = ["left_driver", "right_driver"] if self.four_bar else ["left_finger", "right_finger"]
+        # the joint names are the hand description's (model_spec built the model from it)
+        self.fingers = list(hand.finger_drive.joints)
+        self.pads = list(hand.pads)
+        self.cranks = list(hand.cranks)  # the real cranks of a fitted linkage, which turn with the drivers
         jid = lambda n: mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_JOINT, n)  # noqa: E731
-        names = [f"v_{v}" for v in VIRTUAL] + self.fingers + (["left_pad", "right_pad"] if self.four_bar else [])
-        # the real cranks of a fitted linkage, which turn with the drivers
-        self.cranks = [f"{side}_{name}" for side in ("left", "right") for name in gripper.crank_names]
-        names += self.cranks
-        self.qadr = {n: int(m.jnt_qposadr[jid(n)]) for n in names}
+        self.qadr = {lk.name: int(m.jnt_qposadr[jid(lk.name)]) for lk in hand.links if lk.joint.type != "fixed"}
         self.obj_qadr = int(m.jnt_qposadr[jid("object")])
         self.obj_body = mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_BODY, "object")
         # the object's mesh frame in its body frame (which the aligned free joint put at the
@@ -230,8 +228,7 @@ class Layout:
         self.body_from_object[:3, 3] = m.site_pos[site]
         self.palm_body = mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_BODY, "palm")
         # the bodies a recording shows: the palm, the pads, and the real cranks of a fitted linkage
-        pads = ["left_pad", "right_pad"] if self.four_bar else ["left_finger", "right_finger"]
-        self.shown = ["palm"] + pads + self.cranks
+        self.shown = ["palm"] + self.pads + self.cranks
         self.finger_act = [m.nu - 2, m.nu - 1]
         s = 0
         self.sensor = {}
@@ -346,7 +343,7 @@ def setup(obj: ObjectModel, gripper: Gripper, poses: np.ndarray, widths: np.ndar
         m = model_spec(obj, gripper, params, sensors, dummy_parts).compile()
     except ValueError as e:
         raise EngineModelError(f"MuJoCo cannot compile the model: {' '.join(str(e).split())}") from e
-    lay = Layout(m, gripper)
+    lay = Layout(m, hand_model(gripper, gripper.max_width, params))
     worlds = [World(obj, gripper, poses[i], float(widths[i]), params, trials[i]) for i in range(n)]
     qpos = np.tile(m.qpos0, (n, 1))
     start_q = np.zeros((n, 2))
