@@ -24,11 +24,20 @@ GRIPPERS = REPO / "data" / "grippers"
 _running: dict = {}
 
 
+#: Files in the order the two workers should take them (pytest-xdist's ``--dist loadfile``, with
+#: ``--no-loadscope-reorder`` so that this order holds: xdist would otherwise put the files with the
+#: most tests first). Each worker starts with one file and keeps a second in hand: the workflow
+#: tests (the longest file) go to one worker, the MJX compiles (the second longest) to the other, and
+#: the short third file is the one the first worker holds behind its long one. Every other file
+#: follows in collection order, taken by whichever worker is free.
+FIRST = ("tests/workflow/test_workflow.py", "tests/unit/test_mjx.py", "tests/unit/test_seeds.py")
+
+
 def pytest_collection_modifyitems(config, items):
-    """The workflow tests first: their file is the longest (one worker runs a file's tests, in
-    order of collection), so the other worker takes the rest beside it. Stable, so every worker
-    collects the same order."""
-    items.sort(key=lambda item: "test_workflow.py::" not in item.nodeid)
+    """The files in ``FIRST``'s order, then the rest as collected. Stable, so every worker collects
+    the same order."""
+    rank = {f: i for i, f in enumerate(FIRST)}
+    items.sort(key=lambda item: rank.get(item.nodeid.split("::", 1)[0], len(FIRST)))
 
 
 @pytest.hookimpl(tryfirst=True)
