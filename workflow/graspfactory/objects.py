@@ -8,13 +8,16 @@ import struct
 import zlib
 from dataclasses import dataclass
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 import numpy as np
-import trimesh
 
 from .config import MANIFEST_SCHEMA, validate
 from .errors import Rejection, StageError
 from .store import file_sha256
+
+if TYPE_CHECKING:  # trimesh is imported where a mesh is read, not to read a manifest
+    import trimesh
 
 MANIFEST_COLUMNS = ("object_id", "path", "sha256", "units", "source", "license")
 MESH_SUFFIXES = {".obj", ".stl", ".ply", ".off", ".glb", ".gltf", ".step", ".stp"}
@@ -122,6 +125,8 @@ def load_mesh_file(path: str | os.PathLike, scale: float, object_id: str = "?") 
     mesh : the concatenated mesh, vertices merged, degenerate and duplicate faces removed
     n_geometries : how many separate geometries (parts, solids) the file held
     """
+    import trimesh  # here, not at the top: reading a manifest (every Snakemake start) needs none
+
     path = Path(path)
     suffix = path.suffix.lower()
     if suffix not in MESH_SUFFIXES:
@@ -163,6 +168,8 @@ def canonical_mesh(vertices: np.ndarray, faces: np.ndarray) -> trimesh.Trimesh:
     Vertices closer than 1e-9 m are merged (trimesh's merge tolerance is relative to its
     ``tol.merge`` of 1e-8 in model units; metres here), which rejoins STEP faces tessellated apart.
     """
+    import trimesh  # here, not at the top: reading a manifest (every Snakemake start) needs none
+
     m = trimesh.Trimesh(np.asarray(vertices, dtype=np.float64), np.asarray(faces, dtype=np.int64),
                         process=False, validate=False)
     m.merge_vertices(merge_tex=True, merge_norm=True)

@@ -11,12 +11,15 @@ import os
 import time
 from collections.abc import Callable
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 import numpy as np
-import trimesh
 
 from .errors import Rejection
 from .store import Array, provenance, read_arrays, read_meta, store_digest, write_store
+
+if TYPE_CHECKING:  # imported where a mesh is read: the cluster stage and the dataset stages need none
+    import trimesh
 
 log = logging.getLogger("graspfactory")
 
@@ -82,5 +85,7 @@ def mesh_arrays(mesh: trimesh.Trimesh) -> dict[str, Array]:
 
 def read_mesh(path: str | os.PathLike) -> trimesh.Trimesh:
     """The mesh of a mesh store (import, repair or decimate)."""
+    import trimesh
+
     a = read_arrays(path, ["vertices", "faces"])
     return trimesh.Trimesh(a["vertices"], a["faces"].astype(np.int64), process=False, validate=False)

@@ -9,14 +9,13 @@ from .. import seeds
 from ..grippers import load_gripper
 from ..stage import read_mesh, run_stage
 from ..store import Array, read_arrays, read_meta
-from .collide import collide
-from .sample import MESH_NAMES, sample_grasps
 
 POSE_DIMS = ("grasp", "row", "col")
 
 
 def candidate_arrays(a: dict[str, np.ndarray]) -> dict[str, Array]:
     """Grasp arrays with their dimension names and units."""
+    from .sample import MESH_NAMES
     return {
         "object_from_gripper": Array(a["object_from_gripper"], POSE_DIMS, "m",
                                      {"description": "gripper base pose in the object frame (metres)"}),
@@ -35,6 +34,8 @@ def candidate_arrays(a: dict[str, np.ndarray]) -> dict[str, Array]:
 
 def run_sample(repaired: str, decimated: str, gripper_dir: str, object_id: str, out: str,
                params: dict, config_seed: int) -> dict:
+    from .sample import MESH_NAMES, sample_grasps  # here: trimesh, which the cluster stage needs none of
+
     gripper = load_gripper(gripper_dir)
 
     def compute():
@@ -57,6 +58,8 @@ def run_sample(repaired: str, decimated: str, gripper_dir: str, object_id: str, 
 
 def run_collide(candidates: str, mesh_store: str, gripper_dir: str, object_id: str, out: str,
                 params: dict, config_seed: int) -> dict:
+    from .collide import collide  # here: python-fcl and trimesh, which the cluster stage needs none of
+
     gripper = load_gripper(gripper_dir)
 
     def compute():
