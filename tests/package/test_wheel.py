@@ -64,7 +64,9 @@ def venv(tmp_path_factory):
     root = tmp / "venv"
     _run([sys.executable, "-m", "venv", root], tmp, env)
     t0 = time.perf_counter()
-    _run([root / "bin" / "python", "-m", "pip", "install", "-q", wheel], tmp, env)
+    # --no-compile: no bytecode for the dependencies' every module (about 16 CPU-seconds of the
+    # install on 2 cores); Python compiles what the tests import as it imports it
+    _run([root / "bin" / "python", "-m", "pip", "install", "-q", "--no-compile", wheel], tmp, env)
     print(f"\ninstalled {wheel.name} with its dependencies in {time.perf_counter() - t0:.0f} s")
     work = tmp / "work"
     work.mkdir()
