@@ -358,7 +358,6 @@ def test_light_step_drops_bodies_of_no_volume_and_turns_inside_out_bodies(config
 
 
 @pytest.mark.validation
-@pytest.mark.slow  # 40 s on 2 cores
 def test_49886s_sheets_do_not_pass_the_light_step(config):
     """Thingi10K 49886: MeshFix closes its two open sheets as two layers back to back; the light
     step drops them (and says so), which takes 2.6% of the input's surface away, one sheet 5.9 mm
@@ -366,7 +365,10 @@ def test_49886s_sheets_do_not_pass_the_light_step(config):
     minutes on the light result with the sheets in it."""
     path = require_validation("thingi10k-defects", "complex", "49886.stl")
     mesh, _ = load_mesh_file(path, 0.001, "49886")
-    p = config["repair"]
+    # The remesh after the light step at its lowest resolution: its result is not what this test
+    # checks, and it is rejected at any (Hausdorff 0.076 of the diagonal at 2,000 cells, 0.100 at
+    # the default 40,000, which takes 47 CPU-seconds here)
+    p = dict(config["repair"], max_resolution=config["repair"]["min_resolution"])
     try:
         out, rec = repair(mesh, p, "49886", 7, np.random.default_rng(0))
         tried = rec["steps_tried"]
