@@ -191,7 +191,11 @@ def build_parser() -> argparse.ArgumentParser:
 
     r = command("report", "summarise every object's status (rejections with reasons)")
     r.add_argument("--out", required=True, help="TSV to write")
-    r.add_argument("stores", nargs="+", help="the last store of each object (and gripper)")
+    r.add_argument("stores", nargs="*", help="the last store of each object (and gripper); or, instead, --manifest")
+    r.add_argument("--manifest", help="every object of this manifest: its eval store for each --gripper-name under --results")
+    r.add_argument("--results", default="results", help="the workflow's results folder (with --manifest)")
+    r.add_argument("--gripper-name", dest="grippers", action="append", default=[],
+                   help="a gripper's folder name under results/grasps/ (with --manifest); once per gripper")
 
     df = command("diff", "which objects and grasps changed between two datasets")
     df.add_argument("a", help="the dataset before: a folder (results/dataset), store (*.zarr) or manifest (*.manifest.json)")
@@ -282,9 +286,21 @@ def _dispatch(args) -> int:
             print(result.message)
         return EXIT_OK
     if c == "report":
+        from .errors import InputError
         from .report import write_report
 
-        rows = write_report(args.stores, args.out)
+        stores = list(args.stores)
+        if args.manifest:
+            from .dataset.merge import artifact_paths
+            from .objects import read_manifest
+
+            if not args.grippers:
+                raise InputError("report: --manifest needs at least one --gripper-name")
+            stores += [artifact_paths(args.results, g, e.object_id)["eval"]
+                       for g in args.grippers for e in read_manifest(args.manifest)]
+        if not stores:
+            raise InputError("report: no store given (list them, or give --manifest with --gripper-name)")
+        rows = write_report(stores, args.out)
         rejected = sum(r["status"] != "ok" for r in rows)
         print(f"{len(rows)} entries, {rejected} rejected; see {args.out}")
         return EXIT_OK

@@ -39,12 +39,3 @@ def object_source(wildcards):
 
 def gripper_spec(wildcards):
     return os.path.join(config["gripper_dir"], wildcards.gripper, "gripper.yaml")
-
-
-def dataset_inputs(wildcards):
-    """Every per-object artifact the merge reads, for one gripper (rejected objects included)."""
-    objs = sorted(OBJECTS)
-    per_object = expand("results/objects/{object}/{stage}.zarr", object=objs, stage=["import", "repair", "decimate"])
-    per_grasp = expand("results/grasps/{gripper}/{object}/{stage}.zarr", gripper=wildcards.gripper, object=objs,
-                       stage=["candidates", "collision_free", "clusters", "eval"])
-    return per_object + per_grasp

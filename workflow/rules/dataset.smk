@@ -30,7 +30,9 @@ rule merge:
     input:
         manifest=config["manifest"],
         split="results/dataset/split.tsv",
-        artifacts=dataset_inputs,
+        # every object's stores, through the report that gathers them (rule report): merge reads
+        # them from results/ by the path grammar
+        report="results/report/objects.tsv",
         spec=gripper_spec,
     output:
         store=directory("results/dataset/{gripper}.zarr"),

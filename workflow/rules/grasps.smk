@@ -77,11 +77,20 @@ rule cluster:
         "--object {wildcards.object} --out {output:q} --params {params.p:q} --seed {params.seed} > {log:q} 2>&1"
 
 
+# The one rule that gathers every object's stores: merge waits for its table (not for each store),
+# so that `snakemake --batch report=1/K` plans a K-th of the objects at a time (docs/cluster.md,
+# "Planning a large run"). The command names no store: the list of 2 x N paths would pass the
+# kernel's limit for one argument (128 KiB, about 2,600 paths) long before the paper's counts.
 rule report:
     input:
-        expand("results/grasps/{gripper}/{object}/eval.zarr", gripper=GRIPPERS, object=sorted(OBJECTS)),
+        manifest=config["manifest"],
+        evals=expand("results/grasps/{gripper}/{object}/eval.zarr", gripper=GRIPPERS, object=sorted(OBJECTS)),
     output:
         "results/report/objects.tsv",
+    params:
+        # results/, as the storage plugin (Kubernetes) maps it: four folders above an eval store
+        results=lambda w, input: os.path.dirname(os.path.dirname(os.path.dirname(os.path.dirname(input.evals[0])))),
+        grippers=" ".join(f"--gripper-name {g}" for g in GRIPPERS),
     log:
         "results/logs/report/report.log",
     benchmark:
@@ -92,7 +101,8 @@ rule report:
         mem_mb=1000,
         runtime=5,
     shell:
-        "graspfactory report --out {output:q} {input:q} > {log:q} 2>&1"
+        "graspfactory report --manifest {input.manifest:q} --results {params.results:q} {params.grippers} "
+        "--out {output:q} > {log:q} 2>&1"
 
 
 rule decompose:
