@@ -7,6 +7,7 @@ from __future__ import annotations
 
 import hashlib
 import os
+import shutil
 import subprocess
 import sys
 from pathlib import Path
@@ -266,13 +267,64 @@ def artifact_digests(workdir: Path) -> dict[str, str]:
     return out
 
 
+def slurm_node() -> dict | None:
+    """This machine's SLURM, where one answers: its default partition's name, CPUs and memory (MB)
+    per node; None where no SLURM runs (``.ci/slurm start`` starts one, as CI does)."""
+    if not shutil.which("sinfo"):
+        return None
+    p = subprocess.run(["sinfo", "-h", "-o", "%P|%c|%m|%T"], capture_output=True, text=True)
+    rows = [line.split("|") for line in p.stdout.split()] if p.returncode == 0 else []
+    rows = [r for r in rows if r[0].endswith("*") and r[3] in ("idle", "mixed", "allocated")]
+    if not rows:
+        return None
+    return {"partition": rows[0][0].rstrip("*"), "cpus": int(rows[0][1]), "mem_mb": int(rows[0][2].rstrip("+"))}
+
+
+def small_node_profile(dst: Path, node: dict) -> Path:
+    """A copy of profiles/slurm with the edits docs/cluster.md tells a user to make, and no other:
+    no account (this SLURM keeps none), the node's partition with its limits, the status command
+    where accounting is off (squeue), the jobs' CPUs capped at the node's, and one object per group
+    job. The status checks start after 2 s instead of 40, and every job's SLURM log is kept, so that
+    a test sees which jobs SLURM ran."""
+    shutil.copytree(REPO / "profiles/slurm", dst)
+    prof = yaml.safe_load((dst / "config.yaml").read_text())
+    prof["default-resources"].pop("slurm_account")
+    prof["slurm-no-account"] = True
+    prof["slurm-status-command"] = "squeue"
+    prof["slurm-init-seconds-before-status-checks"] = 2
+    prof["slurm-keep-successful-logs"] = True
+    cpus = node["cpus"]
+    prof["set-threads"] = {rule: min(n, cpus) for rule, n in prof["set-threads"].items()}
+    for res in prof["set-resources"].values():
+        if "cpus_per_task" in res:
+            res["cpus_per_task"] = min(res["cpus_per_task"], cpus)
+    prof["group-components"] = {"per_object": 1}
+    (dst / "config.yaml").write_text(yaml.safe_dump(prof))
+    (dst / "partitions.yaml").write_text(yaml.safe_dump({"partitions": {node["partition"]: {
+        "max_threads": cpus, "max_cpus_per_task": cpus, "max_mem_mb": node["mem_mb"]}}}))
+    return dst
+
+
 @pytest.fixture(scope="session")
 def tiny_run(tmp_path_factory):
-    """ONE full run of the tiny workflow (2 cores), shared by every test that reads it: (working
-    directory, artifact digests). A test that reruns part of it in place must leave the same bytes
-    (and says so); one that changes the config works on a copy."""
+    """ONE full run of the tiny workflow, shared by every test that reads it: (working directory,
+    artifact digests). A test that reruns part of it in place must leave the same bytes (and says
+    so); one that changes the config works on a copy.
+
+    Where a SLURM answers (CI starts one: ``.ci/slurm``), the run goes through the project's SLURM
+    profile (:func:`small_node_profile`), so that the workflow tests check what SLURM built and
+    ``test_the_slurm_profile_runs_the_tiny_workflow_to_the_local_bytes`` compares it with a local
+    run's bytes (``second_run``'s); elsewhere it runs locally, on 2 cores."""
     wd = tiny_workdir(tmp_path_factory.mktemp("wf") / "a")
-    snakemake(["--cores", "2"], wd)
+    node = slurm_node()
+    if node is None:
+        snakemake(["--cores", "2"], wd)
+    else:
+        profile = small_node_profile(tmp_path_factory.mktemp("slurm") / "profile", node)
+        p = snakemake(["--profile", str(profile)], wd, check=False, timeout=1800)
+        logs = sorted((wd / ".snakemake/slurm_logs").rglob("*.log"))
+        assert p.returncode == 0, (f"the tiny workflow through {profile} failed:\n{p.stdout[-3000:]}\n"
+                                   f"{p.stderr[-5000:]}\n" + "".join(f.read_text()[-1500:] for f in logs[-3:]))
     return wd, artifact_digests(wd)
 
 

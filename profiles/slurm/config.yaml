@@ -1,7 +1,7 @@
 # SLURM (snakemake-executor-plugin-slurm): pip install -e ".[cluster]", then
 #   snakemake --profile profiles/slurm --configfile my.yaml
 # What to set for your cluster (docs/cluster.md, "SLURM"). The tests run a copy of this profile on
-# a real one-node SLURM with exactly these edits (tests/workflow/test_workflow.py, small_node_profile):
+# a real one-node SLURM with exactly these edits (tests/conftest.py, small_node_profile):
 #   1. the account: slurm_account below, or `slurm-no-account: true` where the cluster has none;
 #   2. the partitions, in partitions.yaml;
 #   3. the status command (slurm-status-command below): squeue where accounting is off;

@@ -443,66 +443,22 @@ def test_the_mujoco_engine_runs_the_evaluate_stage_deterministically(tiny_run, t
     check_audit_recording(Path(f"{store}.audit-2-trial1.rrd"), store, 2, 1)
 
 
-# ------------------------------------------------------------------------------ a real SLURM
-def slurm_node() -> dict | None:
-    """This machine's SLURM, where one answers: its default partition's name, CPUs and memory
-    (MB) per node; None where no SLURM runs. ``.ci/slurm start`` starts one (CI does; CI also
-    sets GRASPFACTORY_REQUIRE_SLURM, so that there a SLURM that does not answer fails the test)."""
-    if not shutil.which("sinfo"):
-        return None
-    p = subprocess.run(["sinfo", "-h", "-o", "%P|%c|%m|%T"], capture_output=True, text=True)
-    rows = [line.split("|") for line in p.stdout.split()] if p.returncode == 0 else []
-    rows = [r for r in rows if r[0].endswith("*") and r[3] in ("idle", "mixed", "allocated")]
-    if not rows:
-        return None
-    return {"partition": rows[0][0].rstrip("*"), "cpus": int(rows[0][1]), "mem_mb": int(rows[0][2].rstrip("+"))}
-
-
-def small_node_profile(dst: Path, node: dict) -> Path:
-    """A copy of profiles/slurm with the edits docs/cluster.md tells a user to make, and no other:
-    no account (this SLURM keeps no accounts), the node's partition with its limits, the status
-    command where accounting is off (squeue), and the jobs' CPUs and group sizes for a small node.
-    The status checks start after 2 s instead of 40, and every job's SLURM log is kept, so that
-    the test sees which jobs SLURM ran."""
-    shutil.copytree(REPO / "profiles/slurm", dst)
-    prof = yaml.safe_load((dst / "config.yaml").read_text())
-    prof["default-resources"].pop("slurm_account")
-    prof["slurm-no-account"] = True
-    prof["slurm-status-command"] = "squeue"
-    prof["slurm-init-seconds-before-status-checks"] = 2
-    prof["slurm-keep-successful-logs"] = True
-    cpus = node["cpus"]
-    prof["set-threads"] = {rule: min(n, cpus) for rule, n in prof["set-threads"].items()}
-    for res in prof["set-resources"].values():
-        if "cpus_per_task" in res:
-            res["cpus_per_task"] = min(res["cpus_per_task"], cpus)
-    prof["group-components"] = {"per_object": 1}  # one object per job: the node's CPUs take one each
-    (dst / "config.yaml").write_text(yaml.safe_dump(prof))
-    (dst / "partitions.yaml").write_text(yaml.safe_dump({"partitions": {node["partition"]: {
-        "max_threads": cpus, "max_cpus_per_task": cpus, "max_mem_mb": node["mem_mb"]}}}))
-    return dst
-
 
 @pytest.mark.validation
 @pytest.mark.slow
-def test_the_slurm_profile_runs_the_tiny_workflow_to_the_local_bytes(tiny_run, tmp_path):
-    """The tiny workflow through the project's SLURM profile (small_node_profile's copy) on a real
-    SLURM: every job is a SLURM job (the light stages in per-object group jobs, evaluate, merge,
-    stats, split and report on their own), and its stores are the bytes of the local run."""
-    node = slurm_node()
-    if node is None:
-        if os.environ.get("GRASPFACTORY_REQUIRE_SLURM"):
-            pytest.fail("GRASPFACTORY_REQUIRE_SLURM is set but no SLURM answers (sinfo): see .ci/slurm")
-        pytest.skip("no SLURM runs here (`.ci/slurm start` starts one on this machine, as root)")
-    _, digests = tiny_run
-    profile = small_node_profile(tmp_path / "profile", node)
-    wd = tiny_workdir(tmp_path / "wd")
-    p = run(["--profile", str(profile)], wd, check=False, timeout=900)
+def test_the_slurm_profile_runs_the_tiny_workflow_to_the_local_bytes(tiny_run, second_run):
+    """Where a SLURM answers (CI starts one), tiny_run went through the project's SLURM profile
+    (conftest.small_node_profile's copy): every job was a SLURM job (the light stages in one group
+    job per object; evaluate, merge, stats, split and report on their own), and every store has
+    the bytes of second_run, a local run in another directory."""
+    wd, digests = tiny_run
     logs = wd / ".snakemake/slurm_logs"
-    assert p.returncode == 0, (p.stdout[-3000:] + p.stderr[-6000:]
-                               + "".join(f.read_text()[-2000:] for f in sorted(logs.rglob("*.log"))[-3:]))
-    # which jobs SLURM ran: one log per SLURM job, in a folder per rule or group
+    if not logs.exists():
+        if os.environ.get("GRASPFACTORY_REQUIRE_SLURM"):
+            pytest.fail("GRASPFACTORY_REQUIRE_SLURM is set but no SLURM answered sinfo when tiny_run ran: see .ci/slurm")
+        pytest.skip("no SLURM runs here, so tiny_run ran locally (`.ci/slurm start` starts one on this machine, as root)")
+    # one log per SLURM job, under a folder per rule (and its wildcards) or group
     ran = {("per_object" if d.name.startswith("group_per_object_") else d.name.removeprefix("rule_")):
            len(list(d.rglob("*.log"))) for d in logs.iterdir() if d.is_dir()}
     assert ran == {"per_object": 3, "evaluate": 6, "merge": 2, "stats": 2, "split": 1, "report": 1}, ran
-    assert artifact_digests(wd) == digests
+    assert artifact_digests(second_run[0]) == digests
