@@ -300,29 +300,31 @@ def smoke_overrides(raw: dict) -> dict:
     return raw
 
 
+def _write_if_changed(path: Path, data: bytes) -> None:
+    """``data`` into ``path`` atomically, unless the file already holds it (its time then stays,
+    so the smoke cache keyed on it is not rebuilt)."""
+    if not path.exists() or path.read_bytes() != data:
+        tmp = path.with_name(path.name + ".tmp")
+        tmp.write_bytes(data)
+        os.replace(tmp, path)
+
+
 def smoke_box_manifest() -> Path:
     """A manifest of one box, 50 x 30 x 40 mm (one convex part of 8 vertices), written under
     bench/out/smoke/box/: the smallest object the whole pipeline runs on, for a bench whose smoke
     cost grows with the object's convex parts (MJX's compile)."""
+    import hashlib
+
     import trimesh
 
     folder = OUT / "smoke" / "box"
     folder.mkdir(parents=True, exist_ok=True)
-    mesh = folder / "box.stl"
     data = trimesh.creation.box(extents=(50.0, 30.0, 40.0)).export(file_type="stl")
-    if not mesh.exists() or mesh.read_bytes() != data:
-        tmp = mesh.with_suffix(".stl.tmp")
-        tmp.write_bytes(data)
-        os.replace(tmp, mesh)
-    import hashlib
-
+    _write_if_changed(folder / "box.stl", data)
     manifest = folder / "manifest.tsv"
-    text = ("object_id\tpath\tsha256\tunits\tsource\tlicense\n"
-            f"box\tbox.stl\t{hashlib.sha256(data).hexdigest()}\tmm\tgraspfactory bench/_common.py\tCC0-1.0\n")
-    if not manifest.exists() or manifest.read_text() != text:
-        tmp = manifest.with_suffix(".tsv.tmp")
-        tmp.write_text(text)
-        os.replace(tmp, manifest)
+    _write_if_changed(manifest, ("object_id\tpath\tsha256\tunits\tsource\tlicense\n"
+                                 f"box\tbox.stl\t{hashlib.sha256(data).hexdigest()}\tmm\tgraspfactory bench/_common.py"
+                                 "\tCC0-1.0\n").encode())
     return manifest
 
 

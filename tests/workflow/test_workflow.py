@@ -443,7 +443,6 @@ def test_the_mujoco_engine_runs_the_evaluate_stage_deterministically(tiny_run, t
     check_audit_recording(Path(f"{store}.audit-2-trial1.rrd"), store, 2, 1)
 
 
-
 @pytest.mark.validation
 @pytest.mark.slow
 def test_the_slurm_profile_runs_the_tiny_workflow_to_the_local_bytes(tiny_run, second_run):

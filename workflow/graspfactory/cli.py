@@ -296,8 +296,8 @@ def _dispatch(args) -> int:
 
             if not args.grippers:
                 raise InputError("report: --manifest needs at least one --gripper-name")
-            stores += [artifact_paths(args.results, g, e.object_id)["eval"]
-                       for g in args.grippers for e in read_manifest(args.manifest)]
+            objects = [e.object_id for e in read_manifest(args.manifest)]
+            stores += [artifact_paths(args.results, g, oid)["eval"] for g in args.grippers for oid in objects]
         if not stores:
             raise InputError("report: no store given (list them, or give --manifest with --gripper-name)")
         rows = write_report(stores, args.out)

@@ -16,6 +16,7 @@ POSE_DIMS = ("grasp", "row", "col")
 def candidate_arrays(a: dict[str, np.ndarray]) -> dict[str, Array]:
     """Grasp arrays with their dimension names and units."""
     from .sample import MESH_NAMES
+
     return {
         "object_from_gripper": Array(a["object_from_gripper"], POSE_DIMS, "m",
                                      {"description": "gripper base pose in the object frame (metres)"}),
