@@ -8,6 +8,7 @@ from __future__ import annotations
 import hashlib
 import os
 import shutil
+import signal
 import subprocess
 import sys
 from pathlib import Path
@@ -306,25 +307,47 @@ def small_node_profile(dst: Path, node: dict) -> Path:
 
 
 @pytest.fixture(scope="session")
-def tiny_run(tmp_path_factory):
-    """ONE full run of the tiny workflow, shared by every test that reads it: (working directory,
-    artifact digests). A test that reruns part of it in place must leave the same bytes (and says
-    so); one that changes the config works on a copy.
+def tiny_run_started(tmp_path_factory):
+    """The tiny workflow's ONE full run (:func:`tiny_run`), started in the background, so that a test
+    file can go on with work that does not need it (tests/workflow/test_workflow.py builds
+    ``second_run`` meanwhile): (working directory, the running Snakemake, its log, the profile or
+    None). Stopped at the session's end if it still runs.
 
     Where a SLURM answers (CI starts one: ``.ci/slurm``), the run goes through the project's SLURM
     profile (:func:`small_node_profile`), so that the workflow tests check what SLURM built and
     ``test_the_slurm_profile_runs_the_tiny_workflow_to_the_local_bytes`` compares it with a local
-    run's bytes (``second_run``'s); elsewhere it runs locally, on 2 cores."""
+    run's bytes (``second_run``'s); elsewhere it runs locally, on 2 cores. A SLURM run spends much
+    of its time waiting for the plugin's status checks, which is why it runs beside other work."""
     wd = tiny_workdir(tmp_path_factory.mktemp("wf") / "a")
     node = slurm_node()
-    if node is None:
-        snakemake(["--cores", "2"], wd)
-    else:
-        profile = small_node_profile(tmp_path_factory.mktemp("slurm") / "profile", node)
-        p = snakemake(["--profile", str(profile)], wd, check=False, timeout=1800)
+    profile = None if node is None else small_node_profile(tmp_path_factory.mktemp("slurm") / "profile", node)
+    log = wd.parent / "tiny_run.log"
+    with open(log, "w") as out:
+        proc = subprocess.Popen(SNAKEMAKE + (["--cores", "2"] if profile is None else ["--profile", str(profile)]),
+                                cwd=wd, env=ENV, stdout=out, stderr=subprocess.STDOUT, start_new_session=True)
+    yield wd, proc, log, profile
+    if proc.poll() is None:  # the session ended (or failed) first: Snakemake cancels its SLURM jobs
+        os.killpg(proc.pid, signal.SIGTERM)
+        try:
+            proc.wait(timeout=120)
+        except subprocess.TimeoutExpired:
+            os.killpg(proc.pid, signal.SIGKILL)
+
+
+@pytest.fixture(scope="session")
+def tiny_run(tiny_run_started):
+    """The tiny workflow's ONE full run, finished, shared by every test that reads it: (working
+    directory, artifact digests). A test that reruns part of it in place must leave the same bytes
+    (and says so); one that changes the config works on a copy. See :func:`tiny_run_started`."""
+    wd, proc, log, profile = tiny_run_started
+    try:
+        rc = proc.wait(timeout=1800)
+    except subprocess.TimeoutExpired:
+        pytest.fail(f"the tiny workflow ran over 30 minutes:\n{log.read_text()[-3000:]}")
+    if rc != 0:
         logs = sorted((wd / ".snakemake/slurm_logs").rglob("*.log"))
-        assert p.returncode == 0, (f"the tiny workflow through {profile} failed:\n{p.stdout[-3000:]}\n"
-                                   f"{p.stderr[-5000:]}\n" + "".join(f.read_text()[-1500:] for f in logs[-3:]))
+        raise AssertionError(f"the tiny workflow ({'local' if profile is None else profile}) failed:\n"
+                             f"{log.read_text()[-5000:]}\n" + "".join(f.read_text()[-1500:] for f in logs[-3:]))
     return wd, artifact_digests(wd)
 
 

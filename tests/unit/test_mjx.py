@@ -1,9 +1,9 @@
 """The MJX engine against the MuJoCo C engine on boxes (JAX's CPU backend).
 
-Each gripper's model compiles once here for a batch of four (about 40 s each on a loaded 2-core
-CPU; the batch then runs its 300 steps in about 3 s), and the shape-class test once more for
-its class of four parts; every other run reuses a compile. The protocol is shortened (the same
-for both engines) to keep the runs short."""
+Two compiles, each for a batch of four (about 40 s each on a loaded 2-core CPU; the batch then
+runs its 300 steps in about 3 s): the Panda's on a box (a class of one part) and the 2F-85's on the
+same box as three convex parts (a class of four); every other run reuses one of them. The protocol
+is shortened (the same for both engines) to keep the runs short."""
 
 import dataclasses
 
@@ -61,6 +61,31 @@ def grasps(g):
 EXPECTED = [(True, "none"), (True, "none"), (False, "initial_collision"), (False, "lost")]
 
 
+def _slabs(cuts, extents=(0.05, 0.03, 0.04)):
+    """The box of :func:`box_model` as convex parts: slabs between the heights ``cuts`` (fractions
+    of its height), the top one with a roof (its ridge along x at the box's top face, its eaves
+    4 mm lower: a hull of 10 vertices and 7 faces, two of them pentagons; the slabs have 8 and 6)."""
+    import trimesh
+
+    from graspfactory.physics.protocol import ObjectModel
+
+    hx, hy, hz = np.asarray(extents) / 2
+    z = -hz + np.asarray([0.0, *cuts, 1.0]) * 2 * hz
+    hulls = []
+    for i, (z0, z1) in enumerate(zip(z[:-1], z[1:])):
+        top = i == len(z) - 2
+        v = [[x, y, h] for x in (-hx, hx) for y in (-hy, hy) for h in (z0, z1 - 0.004 * top)]
+        hulls.append(np.array(v + ([[-hx, 0.0, z1], [hx, 0.0, z1]] if top else [])))
+    b = trimesh.creation.box(extents)
+    return ObjectModel(hulls, 0.2, b.volume, np.zeros(3), b.vertices, b.faces)
+
+
+#: what each gripper's batch is run on: the Panda's on the box (a shape class of one part), the
+#: 2F-85's on the same box as three convex parts (the class of four), so that the shape-class test
+#: below reuses both compiles and MJX compiles twice in this file, not three times
+OBJECT = {"franka_panda": lambda: box_model(), "robotiq_2f85": lambda: _slabs([0.3, 0.6])}
+
+
 @pytest.fixture(scope="module")
 def runs(params, panda, robotiq):
     """Each gripper's batch in both engines and MJX's timing, run when a test first asks."""
@@ -71,8 +96,8 @@ def runs(params, panda, robotiq):
             g = {"franka_panda": panda, "robotiq_2f85": robotiq}[name]
             poses, widths, trials = grasps(g)
             prot = short(protocol_for(params, g))
-            ref = c_engine.simulate_batch(box_model(), g, poses, widths, params, prot, trials)
-            got = engine.simulate_batch(box_model(), g, poses, widths, params, prot, trials)
+            ref = c_engine.simulate_batch(OBJECT[name](), g, poses, widths, params, prot, trials)
+            got = engine.simulate_batch(OBJECT[name](), g, poses, widths, params, prot, trials)
             done[name] = (ref, got, dict(engine.last_timing))
         return done[name]
 
@@ -152,47 +177,28 @@ def test_what_mjx_cannot_run_is_a_clear_error(params, panda):
         engine._device("tpu:3")
 
 
-def _slabs(cuts, extents=(0.05, 0.03, 0.04)):
-    """The box of :func:`box_model` as convex parts: slabs between the heights ``cuts`` (fractions
-    of its height), the top one with a roof (its ridge along x at the box's top face, its eaves
-    4 mm lower: a hull of 10 vertices and 7 faces, two of them pentagons; the slabs have 8 and 6)."""
-    import trimesh
-
-    from graspfactory.physics.protocol import ObjectModel
-
-    hx, hy, hz = np.asarray(extents) / 2
-    z = -hz + np.asarray([0.0, *cuts, 1.0]) * 2 * hz
-    hulls = []
-    for i, (z0, z1) in enumerate(zip(z[:-1], z[1:])):
-        top = i == len(z) - 2
-        v = [[x, y, h] for x in (-hx, hx) for y in (-hy, hy) for h in (z0, z1 - 0.004 * top)]
-        hulls.append(np.array(v + ([[-hx, 0.0, z1], [hx, 0.0, z1]] if top else [])))
-    b = trimesh.creation.box(extents)
-    return ObjectModel(hulls, 0.2, b.volume, np.zeros(3), b.vertices, b.faces)
-
-
-def test_objects_of_one_shape_class_share_a_compile(runs, params, panda):
+def test_objects_of_one_shape_class_share_a_compile(runs, params, panda, robotiq):
     """Objects whose convex parts differ in number (up to the class's power of two: padding parts
     that never touch) and in their hulls' sizes (padded) run through one compile, and get the
-    labels the C engine gives them. The box of the other tests compiled a one-part class; a box
-    of other proportions is in it too (its raw hull arrays, static in MJX's model, differ)."""
+    labels the C engine gives them. The box of the Panda's batch compiled a one-part class, and a
+    box of other proportions is in it too (its raw hull arrays, static in MJX's model, differ);
+    the 2F-85's batch compiled its three slabs' class of four, and four slabs are in it too."""
     poses, widths, trials = grasps(panda)
     prot = short(protocol_for(params, panda))
     runs("franka_panda")  # the box's class, compiled for a batch of four
     box_class = engine.last_timing["shape_class"]
     engine.simulate_batch(box_model((0.05, 0.032, 0.042)), panda, poses, widths, params, prot, trials)
     assert engine.last_timing["compile_s"] == 0.0 and engine.last_timing["shape_class"] == box_class
-    three, four = _slabs([0.3, 0.6]), _slabs([0.2, 0.5, 0.7])
-    got = {}
-    for name, obj in (("three", three), ("four", four)):
-        got[name] = engine.simulate_batch(obj, panda, poses, widths, params, prot, trials)
-        got[name + "_timing"] = dict(engine.last_timing)
-    assert got["three_timing"]["shape_class"] == got["four_timing"]["shape_class"]
-    assert got["three_timing"]["shape_class"][0] == 4 and got["three_timing"]["parts"] == 3
-    assert got["three_timing"]["compile_s"] > 0 and got["four_timing"]["compile_s"] == 0.0
-    for name, obj in (("three", three), ("four", four)):
-        ref = c_engine.simulate_batch(obj, panda, poses, widths, params, prot, trials)
-        assert [(o.success, o.failure) for o in got[name]] == [(o.success, o.failure) for o in ref] == EXPECTED, name
+    three = runs("robotiq_2f85")[2]  # three slabs: their class, compiled for a batch of four
+    assert three["shape_class"][0] == 4 and three["parts"] == 3 and three["compile_s"] > 0
+    poses, widths, trials = grasps(robotiq)
+    prot = short(protocol_for(params, robotiq))
+    four = _slabs([0.2, 0.5, 0.7])
+    got = engine.simulate_batch(four, robotiq, poses, widths, params, prot, trials)
+    assert engine.last_timing["shape_class"] == three["shape_class"] and engine.last_timing["parts"] == 4
+    assert engine.last_timing["compile_s"] == 0.0
+    ref = c_engine.simulate_batch(four, robotiq, poses, widths, params, prot, trials)
+    assert [(o.success, o.failure) for o in got] == [(o.success, o.failure) for o in ref] == EXPECTED
 
 
 def test_the_gpu_bench_smoke_reuses_the_box_compile(runs, tmp_path):

@@ -1,5 +1,9 @@
 """The workflow end to end on a tiny config: lint, dry runs, a full run, determinism, rebuilds,
-and an interrupted run."""
+and an interrupted run.
+
+Two full runs: ``second_run`` (local, in two steps, with a crash) and ``tiny_run`` (through SLURM
+where one answers), which runs in the background while the tests that read only ``second_run``
+go first; the last tests compare the two runs' bytes."""
 
 from __future__ import annotations
 
@@ -27,7 +31,6 @@ from graspfactory.physics.engines.sapien import position_iterations
 # object), and those on its shared run (conftest.tiny_run, minutes) are slow
 pytestmark = pytest.mark.workflow
 
-
 def test_lint_and_default_dry_run_plans_every_stage(tmp_path):
     p = run(["--lint"], REPO)
     assert "good condition" in p.stdout + p.stderr
@@ -43,6 +46,7 @@ def test_lint_and_default_dry_run_plans_every_stage(tmp_path):
                         ("report", 1), ("split", 1), ("merge", n_grip), ("stats", n_grip)]:
         line = next((ln for ln in text.splitlines() if ln.split()[:1] == [rule]), None)
         assert line is not None and int(line.split()[1]) == count, (rule, line)
+
 
 
 def check_eval_recording(rrd: Path, store: Path) -> dict:
@@ -81,6 +85,227 @@ def check_eval_recording(rrd: Path, store: Path) -> dict:
     return rec
 
 
+
+def _stores_being_written(results: Path) -> list[Path]:
+    """Stores (``*.zarr``) being written: their ``.partial-<pid>`` folders. Jobs rename and remove
+    folders while this walks, so entries that vanish are skipped."""
+    found = []
+    for root, dirs, _ in os.walk(results, onerror=lambda e: None):
+        found += [Path(root) / d for d in dirs if ".zarr.partial-" in d]
+    return found
+
+
+
+def _group_stopped(pgid: int) -> bool:
+    """Whether every process of the group is stopped (state T), as SIGSTOP leaves them once it has
+    been delivered (killpg returns before that)."""
+    states = []
+    for stat in Path("/proc").glob("[0-9]*/stat"):
+        try:
+            fields = stat.read_text().rsplit(")", 1)[1].split()
+        except OSError:  # the process has just exited
+            continue
+        if int(fields[2]) == pgid:  # fields: state, ppid, pgrp, ...
+            states.append(fields[0])
+    return all(st in "TtZX" for st in states)
+
+
+
+@pytest.fixture(scope="module")
+def second_run(tiny_run_started, tmp_path_factory):
+    """The tiny workflow again, in a fresh directory, built in two steps (one object first, on 1
+    core, then the other joins) with a crash in the second: the run is frozen (SIGSTOP) the moment
+    a store is seen being written, so that the kill lands mid-write for certain, then killed
+    (SIGKILL), and restarted (another order than tiny_run's; the mujoco engine's test below runs
+    on 1 core and 2). It is built while tiny_run's run goes on in the background (asking for
+    ``tiny_run_started`` starts it), so the tests that read only this run come first in this
+    file; the last ones compare its bytes with tiny_run's. It serves the rebuild, audit and
+    engine tests too, whose bytes are then tiny_run's (checked at the end)."""
+    tmp = tmp_path_factory.mktemp("second")
+    wd = tiny_workdir(tmp / "b", [o for o in TINY if o != "wedge"])
+    run(["--cores", "2"], wd)
+    shutil.copytree(wd / "results/dataset", tmp / "before")
+    tiny_workdir(tmp / "b")  # the wedge joins
+    proc = subprocess.Popen(SNAKEMAKE + ["--cores", "2"], cwd=wd, env=ENV, start_new_session=True,
+                            stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    deadline, partial = time.time() + 300, None
+    try:
+        while time.time() < deadline and proc.poll() is None:
+            if _stores_being_written(wd / "results"):
+                os.killpg(proc.pid, signal.SIGSTOP)  # freeze every job where it is
+                frozen_by = time.time() + 10
+                while not _group_stopped(proc.pid) and time.time() < frozen_by:
+                    time.sleep(0.001)
+                partials = _stores_being_written(wd / "results")
+                if partials:
+                    partial = partials[0]
+                    break
+                os.killpg(proc.pid, signal.SIGCONT)  # the write finished in between: go on
+            time.sleep(0.005)
+    finally:
+        try:
+            os.killpg(proc.pid, signal.SIGKILL)  # a crash: nobody cleans up
+        except ProcessLookupError:  # the run ended by itself (then `partial` is None, said below)
+            pass
+        proc.wait()
+    killed = {"partial": partial, "partial_existed": partial is not None and partial.exists(),
+              "target_existed": partial is not None and (partial.parent / partial.name.split(".partial-")[0]).exists(),
+              "report": (wd / "results/report/objects.tsv").read_text()}
+    run(["--unlock"], wd)  # a killed Snakemake leaves its lock, as after any crash
+    run(["--cores", "2"], wd)
+    return wd, tmp / "before", killed
+
+
+
+@pytest.mark.validation
+@pytest.mark.slow
+def test_an_object_that_joins_is_the_only_change_to_the_dataset(second_run):
+    """Built in two steps (one object first, then the other joins): the object that joined is the
+    only change to the dataset, and no object's split changed. (That the two steps give the bytes
+    of one go is the last tests' check.)"""
+    wd2, before_dir, _ = second_run
+    from graspfactory.dataset.diff import diff_datasets
+
+    d = diff_datasets(before_dir, wd2 / "results/dataset")
+    for g in ("franka_panda", "robotiq_2f85"):
+        assert d["grippers"][g]["objects_added"] == ["wedge"], d
+        assert not d["grippers"][g]["objects_changed"] and d["grippers"][g]["unchanged"] == 1
+    before = (before_dir / "split.tsv").read_text().splitlines()
+    after = (wd2 / "results/dataset/split.tsv").read_text().splitlines()
+    assert set(before) <= set(after)  # no object's split changed
+
+
+
+@pytest.mark.validation
+@pytest.mark.slow
+def test_killed_run_restarts_to_the_same_artifacts(second_run):
+    """A crash while a store is half written (second_run): the half-written store never counts as
+    done, and the restarted run leaves no partial file behind (and gives tiny_run's bytes: the
+    last tests' check)."""
+    wd, _, killed = second_run
+    assert killed["partial"] is not None, "never saw a store being written"
+    assert killed["partial_existed"] and not killed["target_existed"]  # half written, and nothing counts as done
+    assert "wedge" not in killed["report"], "killed too late to test anything"  # the first step's report
+    assert not list(wd.rglob("*.partial-*"))
+
+
+
+def _mtimes(workdir: Path, object_id: str) -> dict[str, int]:
+    """Modification times of every file of one object's artifacts (stores, recordings, logs)."""
+    out = {}
+    for sub in ("results/objects", "results/grasps/*", "results/logs/*", "results/logs/*/*"):
+        for d in workdir.glob(f"{sub}/{object_id}*"):
+            for p in [d] if d.is_file() else d.rglob("*"):
+                if p.is_file():
+                    out[str(p.relative_to(workdir))] = p.stat().st_mtime_ns
+    return out
+
+
+
+@pytest.mark.validation
+@pytest.mark.slow
+def test_one_object_one_stage_rebuild_is_identical(second_run):
+    """In second_run's directory (whose bytes are tiny_run's: the last tests' check)."""
+    wd = second_run[0]
+    digests = artifact_digests(wd)
+    before = {oid: _mtimes(wd, oid) for oid in TINY + ["holey"]}
+    assert before["wedge"] and before["kingpin_nut"]
+    target = "results/grasps/robotiq_2f85/wedge/clusters.zarr"
+    run([target, "--forcerun", "repair", "--cores", "2"], wd)
+    after = _mtimes(wd, "wedge")
+    # the repair and every stage from it to the target ran again (new files), to the same bytes
+    for stage in ("results/objects/wedge/repair.zarr/zarr.json", "results/objects/wedge/decimate.zarr/zarr.json",
+                  f"{target}/zarr.json"):
+        assert after[stage] > before["wedge"][stage], stage
+    assert after["results/grasps/franka_panda/wedge/clusters.zarr/zarr.json"] == \
+        before["wedge"]["results/grasps/franka_panda/wedge/clusters.zarr/zarr.json"]  # not asked for
+    assert artifact_digests(wd) == digests
+    # The other gripper's stages of that object are now older than its repair store, so a full run
+    # redoes them (Snakemake compares times) -- to the same bytes, and touches no other object.
+    run(["--cores", "2"], wd)
+    assert _mtimes(wd, "wedge")["results/grasps/franka_panda/wedge/clusters.zarr/zarr.json"] > \
+        before["wedge"]["results/grasps/franka_panda/wedge/clusters.zarr/zarr.json"]
+    for oid in ("kingpin_nut", "holey"):
+        assert _mtimes(wd, oid) == before[oid], oid
+    assert artifact_digests(wd) == digests
+
+
+
+@pytest.mark.validation
+@pytest.mark.slow
+def test_audit_reproduces_a_stored_label(second_run):
+    wd = second_run[0]
+    store = wd / "results/grasps/franka_panda/kingpin_nut/eval.zarr"
+    p = subprocess.run([str(Path(sys.executable).parent / "graspfactory"), "audit", str(store), "1",
+                        "--gripper", str(REPO / "data/grippers/franka_panda")],
+                       capture_output=True, text=True, env=ENV)
+    assert p.returncode == 0, p.stdout + p.stderr
+    check_audit_recording(wd / "results/grasps/franka_panda/kingpin_nut/eval.zarr.audit-1.rrd", store, 1, 0)
+
+
+
+def check_audit_recording(rrd: Path, store: Path, grasp: int, trial: int) -> None:
+    """What audit wrote, read back: the grasp re-simulated with its states (a trajectory for the
+    object and every link), its label the one the store holds for that trial, and the audit's
+    provenance (which store, grasp and trial; the stored label)."""
+    from graspfactory.physics.labels import FAILURES
+
+    a = read_arrays(store)
+    stored = (bool(a["trial_success"][grasp, trial]), FAILURES[int(a["trial_failure"][grasp, trial])])
+    rec = check_grasp_recording(rrd, grasp, *stored)  # reproduced, as audit says
+    assert list(rec["labels"]) == [grasp], rec["labels"]
+    assert rec["properties"]["audit_of"] == str(store)
+    assert (rec["properties"]["grasp"], rec["properties"]["trial"]) == (str(grasp), str(trial))
+    assert f"'success': {stored[0]}, 'failure': '{stored[1]}'" in rec["properties"]["stored"]
+
+
+
+@pytest.mark.validation
+@pytest.mark.slow
+def test_the_mujoco_engine_runs_the_evaluate_stage_deterministically(second_run, tmp_path):
+    """With ``evaluate.engine: mujoco`` the evaluate rule reruns (the engine is a setting stored
+    with the labels) and writes the same kind of store, its record naming the engine; two
+    directories give the same bytes, run with 2 cores and with 1; audit replays a trial in it. On
+    copies of second_run's directory."""
+    wd = second_run[0]
+    stores = {}
+    # both grippers with 2 cores, the Panda's again with 1
+    for name, cores, grippers in (("m1", "2", ("franka_panda", "robotiq_2f85")), ("m2", "1", ("franka_panda",))):
+        wd2 = tmp_path / name
+        shutil.copytree(wd, wd2, symlinks=True, ignore=shutil.ignore_patterns(".snakemake"))
+        cfg = yaml.safe_load((wd2 / "config.yaml").read_text())
+        cfg["evaluate"]["engine"] = "mujoco"
+        (wd2 / "config.yaml").write_text(yaml.safe_dump(cfg))
+        targets = [f"results/grasps/{g}/kingpin_nut/eval.zarr" for g in grippers]
+        run(["--cores", cores, "--forcerun", "evaluate", *targets], wd2)
+        stores[name] = {p: hashlib.sha256(f.read_bytes()).hexdigest() for t in targets
+                        for f in sorted((wd2 / t).rglob("*")) if f.is_file() for p in [str(f.relative_to(wd2))]}
+    assert {k: v for k, v in stores["m1"].items() if "/franka_panda/" in k} == stores["m2"] and stores["m2"]
+    store = tmp_path / "m1/results/grasps/franka_panda/kingpin_nut/eval.zarr"
+    meta = read_meta(store)
+    assert meta["status"] == "ok" and meta["params"]["engine"] == "mujoco"
+    assert meta["record"]["engine"]["name"] == "mujoco" and "mujoco-core" in meta["record"]["engine"]["versions"]
+    a = read_arrays(store)
+    assert a["trial_success"].shape == (EVALUATED, TRIALS)
+    check_eval_recording(tmp_path / "m1/results/grasps/franka_panda/kingpin_nut/eval.rrd", store)
+    p = subprocess.run([str(Path(sys.executable).parent / "graspfactory"), "audit", str(store), "2", "--trial", "1",
+                        "--gripper", str(REPO / "data/grippers/franka_panda")], capture_output=True, text=True, env=ENV)
+    assert p.returncode == 0, p.stdout + p.stderr
+    check_audit_recording(Path(f"{store}.audit-2-trial1.rrd"), store, 2, 1)
+
+
+
+@pytest.mark.validation
+def test_bad_config_is_refused_with_the_key(tmp_path):
+    wd = tiny_workdir(tmp_path / "d")
+    cfg = yaml.safe_load((wd / "config.yaml").read_text())
+    cfg["decimate"] = {"reduction": 1.5}
+    (wd / "config.yaml").write_text(yaml.safe_dump(cfg))
+    p = run(["-n", "--cores", "1"], wd, check=False)
+    assert p.returncode != 0 and "reduction" in p.stdout + p.stderr
+
+
+
 @pytest.mark.validation
 @pytest.mark.slow
 def test_full_run_reports_every_object_and_the_rejection(tiny_run):
@@ -108,6 +333,7 @@ def test_full_run_reports_every_object_and_the_rejection(tiny_run):
     bench = [ln.split("\t") for ln in (wd / "results/benchmarks/repair/kingpin_nut.tsv").read_text().splitlines()]
     assert len(bench) == 2 and bench[0][0] == "s" and float(bench[1][0]) > 0  # Snakemake's benchmark: one timed run
     assert "max_rss" in bench[0] and float(bench[1][bench[0].index("max_rss")]) > 0
+
 
 
 @pytest.mark.validation
@@ -159,6 +385,7 @@ def test_dataset_store_split_stats_and_report(tiny_run, tmp_path):
     assert "mesh_metrics.png" in html and "coverage.png" in html
 
 
+
 def _wedge_grasps(wd: Path, g: str) -> tuple[list, list]:
     """The wedge's evaluated grasps (see write_wedge) across its two parallel faces and across its
     two legs (those the squeeze drives out sideways or through the fingertips, beyond the palm's
@@ -196,6 +423,7 @@ def _wedge_grasps(wd: Path, g: str) -> tuple[list, list]:
     return faces, legs
 
 
+
 @pytest.mark.validation
 @pytest.mark.slow
 def test_labels_are_the_ones_physics_leaves_no_doubt_about(tiny_run):
@@ -221,6 +449,7 @@ def test_labels_are_the_ones_physics_leaves_no_doubt_about(tiny_run):
         assert 0 < o.grasps["nominal_success"][o.evaluated].mean() < 1
 
 
+
 @pytest.mark.validation
 @pytest.mark.slow
 @pytest.mark.xfail(strict=True, reason=(
@@ -238,209 +467,16 @@ def test_the_2f85_gives_the_wedge_the_labels_of_its_statics(tiny_run):
     assert all(ok for _, ok, _, _ in faces) and not any(ok for _, ok, _, _ in legs), (faces, legs)
 
 
-def _mtimes(workdir: Path, object_id: str) -> dict[str, int]:
-    """Modification times of every file of one object's artifacts (stores, recordings, logs)."""
-    out = {}
-    for sub in ("results/objects", "results/grasps/*", "results/logs/*", "results/logs/*/*"):
-        for d in workdir.glob(f"{sub}/{object_id}*"):
-            for p in [d] if d.is_file() else d.rglob("*"):
-                if p.is_file():
-                    out[str(p.relative_to(workdir))] = p.stat().st_mtime_ns
-    return out
-
-
-@pytest.mark.validation
-@pytest.mark.slow
-def test_one_object_one_stage_rebuild_is_identical(tiny_run):
-    wd, digests = tiny_run
-    before = {oid: _mtimes(wd, oid) for oid in TINY + ["holey"]}
-    assert before["wedge"] and before["kingpin_nut"]
-    target = "results/grasps/robotiq_2f85/wedge/clusters.zarr"
-    run([target, "--forcerun", "repair", "--cores", "2"], wd)
-    after = _mtimes(wd, "wedge")
-    # the repair and every stage from it to the target ran again (new files), to the same bytes
-    for stage in ("results/objects/wedge/repair.zarr/zarr.json", "results/objects/wedge/decimate.zarr/zarr.json",
-                  f"{target}/zarr.json"):
-        assert after[stage] > before["wedge"][stage], stage
-    assert after["results/grasps/franka_panda/wedge/clusters.zarr/zarr.json"] == \
-        before["wedge"]["results/grasps/franka_panda/wedge/clusters.zarr/zarr.json"]  # not asked for
-    assert artifact_digests(wd) == digests
-    # The other gripper's stages of that object are now older than its repair store, so a full run
-    # redoes them (Snakemake compares times) -- to the same bytes, and touches no other object.
-    run(["--cores", "2"], wd)
-    assert _mtimes(wd, "wedge")["results/grasps/franka_panda/wedge/clusters.zarr/zarr.json"] > \
-        before["wedge"]["results/grasps/franka_panda/wedge/clusters.zarr/zarr.json"]
-    for oid in ("kingpin_nut", "holey"):
-        assert _mtimes(wd, oid) == before[oid], oid
-    assert artifact_digests(wd) == digests
-
-
-def _stores_being_written(results: Path) -> list[Path]:
-    """Stores (``*.zarr``) being written: their ``.partial-<pid>`` folders. Jobs rename and remove
-    folders while this walks, so entries that vanish are skipped."""
-    found = []
-    for root, dirs, _ in os.walk(results, onerror=lambda e: None):
-        found += [Path(root) / d for d in dirs if ".zarr.partial-" in d]
-    return found
-
-
-def _group_stopped(pgid: int) -> bool:
-    """Whether every process of the group is stopped (state T), as SIGSTOP leaves them once it has
-    been delivered (killpg returns before that)."""
-    states = []
-    for stat in Path("/proc").glob("[0-9]*/stat"):
-        try:
-            fields = stat.read_text().rsplit(")", 1)[1].split()
-        except OSError:  # the process has just exited
-            continue
-        if int(fields[2]) == pgid:  # fields: state, ppid, pgrp, ...
-            states.append(fields[0])
-    return all(st in "TtZX" for st in states)
-
-
-@pytest.fixture(scope="module")
-def second_run(tmp_path_factory):
-    """The tiny workflow again, in a fresh directory, built in two steps (one object first, on 1
-    core, then the other joins) with a crash in the second: the run is frozen (SIGSTOP) the moment
-    a store is seen being written, so that the kill lands mid-write for certain, then killed
-    (SIGKILL), and restarted (another order than tiny_run's; the mujoco engine's test below runs
-    on 1 core and 2). One run serves both tests below."""
-    tmp = tmp_path_factory.mktemp("second")
-    wd = tiny_workdir(tmp / "b", [o for o in TINY if o != "wedge"])
-    run(["--cores", "2"], wd)
-    shutil.copytree(wd / "results/dataset", tmp / "before")
-    tiny_workdir(tmp / "b")  # the wedge joins
-    proc = subprocess.Popen(SNAKEMAKE + ["--cores", "2"], cwd=wd, env=ENV, start_new_session=True,
-                            stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
-    deadline, partial = time.time() + 300, None
-    try:
-        while time.time() < deadline and proc.poll() is None:
-            if _stores_being_written(wd / "results"):
-                os.killpg(proc.pid, signal.SIGSTOP)  # freeze every job where it is
-                frozen_by = time.time() + 10
-                while not _group_stopped(proc.pid) and time.time() < frozen_by:
-                    time.sleep(0.001)
-                partials = _stores_being_written(wd / "results")
-                if partials:
-                    partial = partials[0]
-                    break
-                os.killpg(proc.pid, signal.SIGCONT)  # the write finished in between: go on
-            time.sleep(0.005)
-    finally:
-        try:
-            os.killpg(proc.pid, signal.SIGKILL)  # a crash: nobody cleans up
-        except ProcessLookupError:  # the run ended by itself (then `partial` is None, said below)
-            pass
-        proc.wait()
-    killed = {"partial": partial, "partial_existed": partial is not None and partial.exists(),
-              "target_existed": partial is not None and (partial.parent / partial.name.split(".partial-")[0]).exists(),
-              "report": (wd / "results/report/objects.tsv").read_text()}
-    run(["--unlock"], wd)  # a killed Snakemake leaves its lock, as after any crash
-    run(["--cores", "2"], wd)
-    return wd, tmp / "before", killed
-
 
 @pytest.mark.validation
 @pytest.mark.slow
 def test_second_run_in_a_fresh_directory_is_byte_identical(tiny_run, second_run):
-    """Built in two steps (one object first, then the other joins): the same bytes as in one go, and
-    the object that joined is the only change to the dataset."""
+    """second_run (built in two steps, killed mid-write and restarted, then rebuilt in part by the
+    tests above) has tiny_run's bytes, every store's: the same config and inputs give the same
+    bytes, whatever the order, the crash or the rebuilds."""
     _, digests = tiny_run
-    wd2, before_dir, _ = second_run
-    assert artifact_digests(wd2) == digests
-    from graspfactory.dataset.diff import diff_datasets
+    assert artifact_digests(second_run[0]) == digests
 
-    d = diff_datasets(before_dir, wd2 / "results/dataset")
-    for g in ("franka_panda", "robotiq_2f85"):
-        assert d["grippers"][g]["objects_added"] == ["wedge"], d
-        assert not d["grippers"][g]["objects_changed"] and d["grippers"][g]["unchanged"] == 1
-    before = (before_dir / "split.tsv").read_text().splitlines()
-    after = (wd2 / "results/dataset/split.tsv").read_text().splitlines()
-    assert set(before) <= set(after)  # no object's split changed
-
-
-@pytest.mark.validation
-@pytest.mark.slow
-def test_killed_run_restarts_to_the_same_artifacts(tiny_run, second_run):
-    """A crash while a store is half written (second_run): the half-written store never counts as
-    done, and the restarted run gives the same bytes and leaves no partial file behind."""
-    _, digests = tiny_run
-    wd, _, killed = second_run
-    assert killed["partial"] is not None, "never saw a store being written"
-    assert killed["partial_existed"] and not killed["target_existed"]  # half written, and nothing counts as done
-    assert "wedge" not in killed["report"], "killed too late to test anything"  # the first step's report
-    assert artifact_digests(wd) == digests
-    assert not list(wd.rglob("*.partial-*"))
-
-
-@pytest.mark.validation
-@pytest.mark.slow
-def test_audit_reproduces_a_stored_label(tiny_run):
-    wd, _ = tiny_run
-    store = wd / "results/grasps/franka_panda/kingpin_nut/eval.zarr"
-    p = subprocess.run([str(Path(sys.executable).parent / "graspfactory"), "audit", str(store), "1",
-                        "--gripper", str(REPO / "data/grippers/franka_panda")],
-                       capture_output=True, text=True, env=ENV)
-    assert p.returncode == 0, p.stdout + p.stderr
-    check_audit_recording(wd / "results/grasps/franka_panda/kingpin_nut/eval.zarr.audit-1.rrd", store, 1, 0)
-
-
-def check_audit_recording(rrd: Path, store: Path, grasp: int, trial: int) -> None:
-    """What audit wrote, read back: the grasp re-simulated with its states (a trajectory for the
-    object and every link), its label the one the store holds for that trial, and the audit's
-    provenance (which store, grasp and trial; the stored label)."""
-    from graspfactory.physics.labels import FAILURES
-
-    a = read_arrays(store)
-    stored = (bool(a["trial_success"][grasp, trial]), FAILURES[int(a["trial_failure"][grasp, trial])])
-    rec = check_grasp_recording(rrd, grasp, *stored)  # reproduced, as audit says
-    assert list(rec["labels"]) == [grasp], rec["labels"]
-    assert rec["properties"]["audit_of"] == str(store)
-    assert (rec["properties"]["grasp"], rec["properties"]["trial"]) == (str(grasp), str(trial))
-    assert f"'success': {stored[0]}, 'failure': '{stored[1]}'" in rec["properties"]["stored"]
-
-
-@pytest.mark.validation
-def test_bad_config_is_refused_with_the_key(tmp_path):
-    wd = tiny_workdir(tmp_path / "d")
-    cfg = yaml.safe_load((wd / "config.yaml").read_text())
-    cfg["decimate"] = {"reduction": 1.5}
-    (wd / "config.yaml").write_text(yaml.safe_dump(cfg))
-    p = run(["-n", "--cores", "1"], wd, check=False)
-    assert p.returncode != 0 and "reduction" in p.stdout + p.stderr
-
-
-@pytest.mark.validation
-@pytest.mark.slow
-def test_the_mujoco_engine_runs_the_evaluate_stage_deterministically(tiny_run, tmp_path):
-    """With ``evaluate.engine: mujoco`` the evaluate rule reruns (the engine is a setting stored
-    with the labels) and writes the same kind of store, its record naming the engine; two
-    directories give the same bytes, run with 2 cores and with 1; audit replays a trial in it."""
-    wd, _ = tiny_run
-    stores = {}
-    # both grippers with 2 cores, the Panda's again with 1
-    for name, cores, grippers in (("m1", "2", ("franka_panda", "robotiq_2f85")), ("m2", "1", ("franka_panda",))):
-        wd2 = tmp_path / name
-        shutil.copytree(wd, wd2, symlinks=True, ignore=shutil.ignore_patterns(".snakemake"))
-        cfg = yaml.safe_load((wd2 / "config.yaml").read_text())
-        cfg["evaluate"]["engine"] = "mujoco"
-        (wd2 / "config.yaml").write_text(yaml.safe_dump(cfg))
-        targets = [f"results/grasps/{g}/kingpin_nut/eval.zarr" for g in grippers]
-        run(["--cores", cores, "--forcerun", "evaluate", *targets], wd2)
-        stores[name] = {p: hashlib.sha256(f.read_bytes()).hexdigest() for t in targets
-                        for f in sorted((wd2 / t).rglob("*")) if f.is_file() for p in [str(f.relative_to(wd2))]}
-    assert {k: v for k, v in stores["m1"].items() if "/franka_panda/" in k} == stores["m2"] and stores["m2"]
-    store = tmp_path / "m1/results/grasps/franka_panda/kingpin_nut/eval.zarr"
-    meta = read_meta(store)
-    assert meta["status"] == "ok" and meta["params"]["engine"] == "mujoco"
-    assert meta["record"]["engine"]["name"] == "mujoco" and "mujoco-core" in meta["record"]["engine"]["versions"]
-    a = read_arrays(store)
-    assert a["trial_success"].shape == (EVALUATED, TRIALS)
-    check_eval_recording(tmp_path / "m1/results/grasps/franka_panda/kingpin_nut/eval.rrd", store)
-    p = subprocess.run([str(Path(sys.executable).parent / "graspfactory"), "audit", str(store), "2", "--trial", "1",
-                        "--gripper", str(REPO / "data/grippers/franka_panda")], capture_output=True, text=True, env=ENV)
-    assert p.returncode == 0, p.stdout + p.stderr
-    check_audit_recording(Path(f"{store}.audit-2-trial1.rrd"), store, 2, 1)
 
 
 @pytest.mark.validation
