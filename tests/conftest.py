@@ -223,9 +223,10 @@ def write_wedge(path: Path) -> Path:
     return path
 
 
-def tiny_workdir(path: Path, objects: list[str] = TINY) -> Path:
-    """A working directory with a 3-object manifest (one of them rejected by repair) and a small
-    config. Reads validation data: the test that calls it is marked ``validation``."""
+def tiny_workdir(path: Path, objects: list[str] = TINY, rejected: bool = True) -> Path:
+    """A working directory with a manifest of ``objects`` and, with ``rejected``, one more that
+    repair rejects (by default 3 objects), and a small config. Reads validation data where
+    ``rejected``: the test that calls it is then marked ``validation``."""
     from graspfactory.store import file_sha256
 
     path.mkdir(parents=True, exist_ok=True)
@@ -235,8 +236,9 @@ def tiny_workdir(path: Path, objects: list[str] = TINY) -> Path:
         rows.append(f"{oid}\t{f}\t{file_sha256(f)}\tmm\tgraspfactory\tCC0-1.0")
     # repair turns it away: at most 5% new surface (repair.max_new_surface_fraction below), and its
     # hole patches are 10% (light fixes) and 19% (remesh) of its area
-    bad = require_validation("thingi10k-defects", "holes", "42722.stl")
-    rows.append(f"holey\t{bad}\t{file_sha256(bad)}\tmm\tThingi10K\tsee THIRD_PARTY_LICENSES.md")
+    if rejected:
+        bad = require_validation("thingi10k-defects", "holes", "42722.stl")
+        rows.append(f"holey\t{bad}\t{file_sha256(bad)}\tmm\tThingi10K\tsee THIRD_PARTY_LICENSES.md")
     (path / "objects.tsv").write_text("\n".join(rows) + "\n")
     cfg = {
         "seed": 3,
@@ -306,27 +308,20 @@ def small_node_profile(dst: Path, node: dict) -> Path:
     return dst
 
 
-@pytest.fixture(scope="session")
-def tiny_run_started(tmp_path_factory):
-    """The tiny workflow's ONE full run (:func:`tiny_run`), started in the background, so that a test
-    file can go on with work that does not need it (tests/workflow/test_workflow.py builds
-    ``second_run`` meanwhile): (working directory, the running Snakemake, its log, the profile or
-    None). Stopped at the session's end if it still runs.
-
-    Where a SLURM answers (CI starts one: ``.ci/slurm``), the run goes through the project's SLURM
-    profile (:func:`small_node_profile`), so that the workflow tests check what SLURM built and
-    ``test_the_slurm_profile_runs_the_tiny_workflow_to_the_local_bytes`` compares it with a local
-    run's bytes (``second_run``'s); elsewhere it runs locally, on 2 cores. A SLURM run spends much
-    of its time waiting for the plugin's status checks, which is why it runs beside other work."""
-    wd = tiny_workdir(tmp_path_factory.mktemp("wf") / "a")
-    node = slurm_node()
-    profile = None if node is None else small_node_profile(tmp_path_factory.mktemp("slurm") / "profile", node)
-    log = wd.parent / "tiny_run.log"
+def _start_workflow(wd: Path, args: list[str]) -> tuple[subprocess.Popen, Path]:
+    """Snakemake on the repository's Snakefile in ``wd``, in the background, its output in a log
+    beside ``wd``."""
+    log = wd.parent / f"{wd.name}.snakemake.log"
     with open(log, "w") as out:
-        proc = subprocess.Popen(SNAKEMAKE + (["--cores", "2"] if profile is None else ["--profile", str(profile)]),
-                                cwd=wd, env=ENV, stdout=out, stderr=subprocess.STDOUT, start_new_session=True)
-    yield wd, proc, log, profile
-    if proc.poll() is None:  # the session ended (or failed) first: Snakemake cancels its SLURM jobs
+        proc = subprocess.Popen(SNAKEMAKE + args, cwd=wd, env=ENV, stdout=out, stderr=subprocess.STDOUT,
+                                start_new_session=True)
+    return proc, log
+
+
+def _stop(proc: subprocess.Popen) -> None:
+    """A background Snakemake still running at the session's end (a test failed first): stopped;
+    a SLURM run cancels its jobs."""
+    if proc.poll() is None:
         os.killpg(proc.pid, signal.SIGTERM)
         try:
             proc.wait(timeout=120)
@@ -334,21 +329,68 @@ def tiny_run_started(tmp_path_factory):
             os.killpg(proc.pid, signal.SIGKILL)
 
 
+def _finished(wd: Path, proc: subprocess.Popen, log: Path, what: str) -> dict[str, str]:
+    """Wait for a background run; its artifact digests, or a failure showing its output."""
+    try:
+        rc = proc.wait(timeout=1800)
+    except subprocess.TimeoutExpired:
+        pytest.fail(f"{what} ran over 30 minutes:\n{log.read_text()[-3000:]}")
+    if rc != 0:
+        logs = sorted((wd / ".snakemake/slurm_logs").rglob("*.log"))
+        raise AssertionError(f"{what} failed:\n{log.read_text()[-5000:]}\n" + "".join(f.read_text()[-1500:] for f in logs[-3:]))
+    return artifact_digests(wd)
+
+
+@pytest.fixture(scope="session")
+def tiny_run_started(tmp_path_factory):
+    """The tiny workflow's ONE full run (:func:`tiny_run`), local on 2 cores, started in the
+    background so that a test file can go on with work that does not need it
+    (tests/workflow/test_workflow.py builds ``second_run`` meanwhile): (working directory, the
+    running Snakemake, its log)."""
+    wd = tiny_workdir(tmp_path_factory.mktemp("wf") / "a")
+    proc, log = _start_workflow(wd, ["--cores", "2"])
+    yield wd, proc, log
+    _stop(proc)
+
+
 @pytest.fixture(scope="session")
 def tiny_run(tiny_run_started):
     """The tiny workflow's ONE full run, finished, shared by every test that reads it: (working
     directory, artifact digests). A test that reruns part of it in place must leave the same bytes
-    (and says so); one that changes the config works on a copy. See :func:`tiny_run_started`."""
-    wd, proc, log, profile = tiny_run_started
-    try:
-        rc = proc.wait(timeout=1800)
-    except subprocess.TimeoutExpired:
-        pytest.fail(f"the tiny workflow ran over 30 minutes:\n{log.read_text()[-3000:]}")
-    if rc != 0:
-        logs = sorted((wd / ".snakemake/slurm_logs").rglob("*.log"))
-        raise AssertionError(f"the tiny workflow ({'local' if profile is None else profile}) failed:\n"
-                             f"{log.read_text()[-5000:]}\n" + "".join(f.read_text()[-1500:] for f in logs[-3:]))
-    return wd, artifact_digests(wd)
+    (and says so); one that changes the config works on a copy."""
+    wd, proc, log = tiny_run_started
+    return wd, _finished(wd, proc, log, "the tiny workflow")
+
+
+@pytest.fixture(scope="session")
+def slurm_run_started(tmp_path_factory):
+    """Where a SLURM answers (CI starts one: ``.ci/slurm``), the tiny workflow on one object (the
+    kingpin nut) through the project's SLURM profile (:func:`small_node_profile`), started in the
+    background: (working directory, the running Snakemake, its log); None where no SLURM runs.
+
+    One object, because SLURM's jobs cost far more than a local run's: each job, and each member
+    of a group job, is a Snakemake of its own (measured on 2 cores: the 3-object tiny workflow
+    114 CPU-s locally, 325 through SLURM), and every rule of the workflow runs for one object as
+    for three. ``test_the_slurm_profile_runs_the_tiny_workflow_to_the_local_bytes`` compares its
+    bytes with a local run's of the same manifest (``second_run``'s first step)."""
+    node = slurm_node()
+    if node is None:
+        yield None
+        return
+    wd = tiny_workdir(tmp_path_factory.mktemp("wfslurm") / "s", ["kingpin_nut"], rejected=False)
+    profile = small_node_profile(tmp_path_factory.mktemp("slurm") / "profile", node)
+    proc, log = _start_workflow(wd, ["--profile", str(profile)])
+    yield wd, proc, log
+    _stop(proc)
+
+
+@pytest.fixture(scope="session")
+def slurm_run(slurm_run_started):
+    """:func:`slurm_run_started`'s run, finished: (working directory, artifact digests), or None."""
+    if slurm_run_started is None:
+        return None
+    wd, proc, log = slurm_run_started
+    return wd, _finished(wd, proc, log, "the tiny workflow through SLURM")
 
 
 #: What every bench's JSON stamp holds (bench/_common.py's stamp).

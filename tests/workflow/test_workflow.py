@@ -1,9 +1,10 @@
 """The workflow end to end on a tiny config: lint, dry runs, a full run, determinism, rebuilds,
 and an interrupted run.
 
-Two full runs: ``second_run`` (local, in two steps, with a crash) and ``tiny_run`` (through SLURM
-where one answers), which runs in the background while the tests that read only ``second_run``
-go first; the last tests compare the two runs' bytes."""
+Runs of the whole workflow: ``second_run`` (local, in two steps, with a crash), ``tiny_run``
+(local, in one go) and, where a SLURM answers, ``slurm_run`` (one object through the SLURM
+profile). The last two run in the background while the tests that read only ``second_run`` go
+first; the last tests compare the runs' bytes."""
 
 from __future__ import annotations
 
@@ -48,7 +49,6 @@ def test_lint_and_default_dry_run_plans_every_stage(tmp_path):
         assert line is not None and int(line.split()[1]) == count, (rule, line)
 
 
-
 def check_eval_recording(rrd: Path, store: Path) -> dict:
     """An evaluate stage's recording, read back: the object's mesh (static) and its pose, every
     hand link's boxes and pose, the label and the finger force; one grasp per nominal outcome (the
@@ -85,7 +85,6 @@ def check_eval_recording(rrd: Path, store: Path) -> dict:
     return rec
 
 
-
 def _stores_being_written(results: Path) -> list[Path]:
     """Stores (``*.zarr``) being written: their ``.partial-<pid>`` folders. Jobs rename and remove
     folders while this walks, so entries that vanish are skipped."""
@@ -93,7 +92,6 @@ def _stores_being_written(results: Path) -> list[Path]:
     for root, dirs, _ in os.walk(results, onerror=lambda e: None):
         found += [Path(root) / d for d in dirs if ".zarr.partial-" in d]
     return found
-
 
 
 def _group_stopped(pgid: int) -> bool:
@@ -110,22 +108,24 @@ def _group_stopped(pgid: int) -> bool:
     return all(st in "TtZX" for st in states)
 
 
-
 @pytest.fixture(scope="module")
-def second_run(tiny_run_started, tmp_path_factory):
-    """The tiny workflow again, in a fresh directory, built in two steps (one object first, on 1
-    core, then the other joins) with a crash in the second: the run is frozen (SIGSTOP) the moment
+def second_run(tiny_run_started, slurm_run_started, tmp_path_factory):
+    """The tiny workflow again, in a fresh directory, built in two steps (the kingpin nut first,
+    then the wedge and the rejected object join) with a crash in the second: the run is frozen (SIGSTOP) the moment
     a store is seen being written, so that the kill lands mid-write for certain, then killed
     (SIGKILL), and restarted (another order than tiny_run's; the mujoco engine's test below runs
     on 1 core and 2). It is built while tiny_run's run goes on in the background (asking for
     ``tiny_run_started`` starts it), so the tests that read only this run come first in this
     file; the last ones compare its bytes with tiny_run's. It serves the rebuild, audit and
-    engine tests too, whose bytes are then tiny_run's (checked at the end)."""
+    engine tests too, whose bytes are then tiny_run's (checked at the end). Its first step's
+    artifacts (their digests, and a copy of its dataset) are kept: the SLURM run (conftest's
+    ``slurm_run``, started here too) builds the same manifest."""
     tmp = tmp_path_factory.mktemp("second")
-    wd = tiny_workdir(tmp / "b", [o for o in TINY if o != "wedge"])
+    wd = tiny_workdir(tmp / "b", ["kingpin_nut"], rejected=False)
     run(["--cores", "2"], wd)
+    first = artifact_digests(wd)
     shutil.copytree(wd / "results/dataset", tmp / "before")
-    tiny_workdir(tmp / "b")  # the wedge joins
+    tiny_workdir(tmp / "b")  # the wedge and the rejected object join
     proc = subprocess.Popen(SNAKEMAKE + ["--cores", "2"], cwd=wd, env=ENV, start_new_session=True,
                             stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
     deadline, partial = time.time() + 300, None
@@ -153,27 +153,27 @@ def second_run(tiny_run_started, tmp_path_factory):
               "report": (wd / "results/report/objects.tsv").read_text()}
     run(["--unlock"], wd)  # a killed Snakemake leaves its lock, as after any crash
     run(["--cores", "2"], wd)
-    return wd, tmp / "before", killed
-
+    return wd, tmp / "before", killed, first
 
 
 @pytest.mark.validation
 @pytest.mark.slow
 def test_an_object_that_joins_is_the_only_change_to_the_dataset(second_run):
-    """Built in two steps (one object first, then the other joins): the object that joined is the
-    only change to the dataset, and no object's split changed. (That the two steps give the bytes
-    of one go is the last tests' check.)"""
-    wd2, before_dir, _ = second_run
+    """Built in two steps (one object first, then two join, one of them rejected by repair): the
+    object that joined is the only change to the dataset, the rejected one is named as newly
+    rejected, and no object's split changed. (That the two steps give the bytes of one go is the
+    last tests' check.)"""
+    wd2, before_dir = second_run[:2]
     from graspfactory.dataset.diff import diff_datasets
 
     d = diff_datasets(before_dir, wd2 / "results/dataset")
     for g in ("franka_panda", "robotiq_2f85"):
         assert d["grippers"][g]["objects_added"] == ["wedge"], d
+        assert list(d["grippers"][g]["newly_rejected"]) == ["holey"], d
         assert not d["grippers"][g]["objects_changed"] and d["grippers"][g]["unchanged"] == 1
     before = (before_dir / "split.tsv").read_text().splitlines()
     after = (wd2 / "results/dataset/split.tsv").read_text().splitlines()
     assert set(before) <= set(after)  # no object's split changed
-
 
 
 @pytest.mark.validation
@@ -182,12 +182,11 @@ def test_killed_run_restarts_to_the_same_artifacts(second_run):
     """A crash while a store is half written (second_run): the half-written store never counts as
     done, and the restarted run leaves no partial file behind (and gives tiny_run's bytes: the
     last tests' check)."""
-    wd, _, killed = second_run
+    wd, _, killed, _ = second_run
     assert killed["partial"] is not None, "never saw a store being written"
     assert killed["partial_existed"] and not killed["target_existed"]  # half written, and nothing counts as done
     assert "wedge" not in killed["report"], "killed too late to test anything"  # the first step's report
     assert not list(wd.rglob("*.partial-*"))
-
 
 
 def _mtimes(workdir: Path, object_id: str) -> dict[str, int]:
@@ -199,7 +198,6 @@ def _mtimes(workdir: Path, object_id: str) -> dict[str, int]:
                 if p.is_file():
                     out[str(p.relative_to(workdir))] = p.stat().st_mtime_ns
     return out
-
 
 
 @pytest.mark.validation
@@ -230,7 +228,6 @@ def test_one_object_one_stage_rebuild_is_identical(second_run):
     assert artifact_digests(wd) == digests
 
 
-
 @pytest.mark.validation
 @pytest.mark.slow
 def test_audit_reproduces_a_stored_label(second_run):
@@ -241,7 +238,6 @@ def test_audit_reproduces_a_stored_label(second_run):
                        capture_output=True, text=True, env=ENV)
     assert p.returncode == 0, p.stdout + p.stderr
     check_audit_recording(wd / "results/grasps/franka_panda/kingpin_nut/eval.zarr.audit-1.rrd", store, 1, 0)
-
 
 
 def check_audit_recording(rrd: Path, store: Path, grasp: int, trial: int) -> None:
@@ -259,6 +255,9 @@ def check_audit_recording(rrd: Path, store: Path, grasp: int, trial: int) -> Non
     assert f"'success': {stored[0]}, 'failure': '{stored[1]}'" in rec["properties"]["stored"]
 
 
+#: grasps the MuJoCo engine's workflow test evaluates (of the kingpin nut's, for the Panda)
+MUJOCO_EVALUATED = 4
+
 
 @pytest.mark.validation
 @pytest.mark.slow
@@ -269,30 +268,30 @@ def test_the_mujoco_engine_runs_the_evaluate_stage_deterministically(second_run,
     copies of second_run's directory."""
     wd = second_run[0]
     stores = {}
-    # both grippers with 2 cores, the Panda's again with 1
-    for name, cores, grippers in (("m1", "2", ("franka_panda", "robotiq_2f85")), ("m2", "1", ("franka_panda",))):
+    # the Panda's with 2 cores and with 1 (the 2F-85 in MuJoCo: tests/unit/test_mujoco.py)
+    for name, cores, grippers in (("m1", "2", ("franka_panda",)), ("m2", "1", ("franka_panda",))):
         wd2 = tmp_path / name
         shutil.copytree(wd, wd2, symlinks=True, ignore=shutil.ignore_patterns(".snakemake"))
         cfg = yaml.safe_load((wd2 / "config.yaml").read_text())
         cfg["evaluate"]["engine"] = "mujoco"
+        cfg["evaluate"]["max_grasps"]["franka_panda"] = MUJOCO_EVALUATED
         (wd2 / "config.yaml").write_text(yaml.safe_dump(cfg))
         targets = [f"results/grasps/{g}/kingpin_nut/eval.zarr" for g in grippers]
         run(["--cores", cores, "--forcerun", "evaluate", *targets], wd2)
         stores[name] = {p: hashlib.sha256(f.read_bytes()).hexdigest() for t in targets
                         for f in sorted((wd2 / t).rglob("*")) if f.is_file() for p in [str(f.relative_to(wd2))]}
-    assert {k: v for k, v in stores["m1"].items() if "/franka_panda/" in k} == stores["m2"] and stores["m2"]
+    assert stores["m1"] == stores["m2"] and stores["m2"]
     store = tmp_path / "m1/results/grasps/franka_panda/kingpin_nut/eval.zarr"
     meta = read_meta(store)
     assert meta["status"] == "ok" and meta["params"]["engine"] == "mujoco"
     assert meta["record"]["engine"]["name"] == "mujoco" and "mujoco-core" in meta["record"]["engine"]["versions"]
     a = read_arrays(store)
-    assert a["trial_success"].shape == (EVALUATED, TRIALS)
+    assert a["trial_success"].shape == (MUJOCO_EVALUATED, TRIALS)
     check_eval_recording(tmp_path / "m1/results/grasps/franka_panda/kingpin_nut/eval.rrd", store)
     p = subprocess.run([str(Path(sys.executable).parent / "graspfactory"), "audit", str(store), "2", "--trial", "1",
                         "--gripper", str(REPO / "data/grippers/franka_panda")], capture_output=True, text=True, env=ENV)
     assert p.returncode == 0, p.stdout + p.stderr
     check_audit_recording(Path(f"{store}.audit-2-trial1.rrd"), store, 2, 1)
-
 
 
 @pytest.mark.validation
@@ -303,7 +302,6 @@ def test_bad_config_is_refused_with_the_key(tmp_path):
     (wd / "config.yaml").write_text(yaml.safe_dump(cfg))
     p = run(["-n", "--cores", "1"], wd, check=False)
     assert p.returncode != 0 and "reduction" in p.stdout + p.stderr
-
 
 
 @pytest.mark.validation
@@ -333,7 +331,6 @@ def test_full_run_reports_every_object_and_the_rejection(tiny_run):
     bench = [ln.split("\t") for ln in (wd / "results/benchmarks/repair/kingpin_nut.tsv").read_text().splitlines()]
     assert len(bench) == 2 and bench[0][0] == "s" and float(bench[1][0]) > 0  # Snakemake's benchmark: one timed run
     assert "max_rss" in bench[0] and float(bench[1][bench[0].index("max_rss")]) > 0
-
 
 
 @pytest.mark.validation
@@ -385,7 +382,6 @@ def test_dataset_store_split_stats_and_report(tiny_run, tmp_path):
     assert "mesh_metrics.png" in html and "coverage.png" in html
 
 
-
 def _wedge_grasps(wd: Path, g: str) -> tuple[list, list]:
     """The wedge's evaluated grasps (see write_wedge) across its two parallel faces and across its
     two legs (those the squeeze drives out sideways or through the fingertips, beyond the palm's
@@ -423,7 +419,6 @@ def _wedge_grasps(wd: Path, g: str) -> tuple[list, list]:
     return faces, legs
 
 
-
 @pytest.mark.validation
 @pytest.mark.slow
 def test_labels_are_the_ones_physics_leaves_no_doubt_about(tiny_run):
@@ -449,7 +444,6 @@ def test_labels_are_the_ones_physics_leaves_no_doubt_about(tiny_run):
         assert 0 < o.grasps["nominal_success"][o.evaluated].mean() < 1
 
 
-
 @pytest.mark.validation
 @pytest.mark.slow
 @pytest.mark.xfail(strict=True, reason=(
@@ -467,7 +461,6 @@ def test_the_2f85_gives_the_wedge_the_labels_of_its_statics(tiny_run):
     assert all(ok for _, ok, _, _ in faces) and not any(ok for _, ok, _, _ in legs), (faces, legs)
 
 
-
 @pytest.mark.validation
 @pytest.mark.slow
 def test_second_run_in_a_fresh_directory_is_byte_identical(tiny_run, second_run):
@@ -478,22 +471,22 @@ def test_second_run_in_a_fresh_directory_is_byte_identical(tiny_run, second_run)
     assert artifact_digests(second_run[0]) == digests
 
 
-
 @pytest.mark.validation
 @pytest.mark.slow
-def test_the_slurm_profile_runs_the_tiny_workflow_to_the_local_bytes(tiny_run, second_run):
-    """Where a SLURM answers (CI starts one), tiny_run went through the project's SLURM profile
-    (conftest.small_node_profile's copy): every job was a SLURM job (the light stages in one group
-    job per object; evaluate, merge, stats, split and report on their own), and every store has
-    the bytes of second_run, a local run in another directory."""
-    wd, digests = tiny_run
-    logs = wd / ".snakemake/slurm_logs"
-    if not logs.exists():
+def test_the_slurm_profile_runs_the_tiny_workflow_to_the_local_bytes(slurm_run, second_run):
+    """Where a SLURM answers (CI starts one), the tiny workflow on one object went through the
+    project's SLURM profile (conftest.slurm_run, with small_node_profile's copy): every job was a
+    SLURM job (the light stages in one group job; evaluate, merge, stats, split and report on
+    their own), and every artifact (the object's stores, the report, the datasets) has the bytes
+    of the local run of the same manifest in another directory (second_run's first step)."""
+    if slurm_run is None:
         if os.environ.get("GRASPFACTORY_REQUIRE_SLURM"):
-            pytest.fail("GRASPFACTORY_REQUIRE_SLURM is set but no SLURM answered sinfo when tiny_run ran: see .ci/slurm")
-        pytest.skip("no SLURM runs here, so tiny_run ran locally (`.ci/slurm start` starts one on this machine, as root)")
+            pytest.fail("GRASPFACTORY_REQUIRE_SLURM is set but no SLURM answered sinfo: see .ci/slurm")
+        pytest.skip("no SLURM runs here (`.ci/slurm start` starts one on this machine, as root)")
+    wd, digests = slurm_run
     # one log per SLURM job, under a folder per rule (and its wildcards) or group
     ran = {("per_object" if d.name.startswith("group_per_object_") else d.name.removeprefix("rule_")):
-           len(list(d.rglob("*.log"))) for d in logs.iterdir() if d.is_dir()}
-    assert ran == {"per_object": 3, "evaluate": 6, "merge": 2, "stats": 2, "split": 1, "report": 1}, ran
-    assert artifact_digests(second_run[0]) == digests
+           len(list(d.rglob("*.log"))) for d in (wd / ".snakemake/slurm_logs").iterdir() if d.is_dir()}
+    assert ran == {"per_object": 1, "evaluate": 2, "merge": 2, "stats": 2, "split": 1, "report": 1}, ran
+    first = second_run[3]
+    assert digests == first and any("/dataset/" in k for k in first) and any("/report/" in k for k in first)
