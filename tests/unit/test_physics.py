@@ -357,7 +357,6 @@ def test_depenetration_is_capped(params):
     PhysX's own default (unbounded) a deep overlap is undone at once."""
     from graspfactory.physics.engines.sapien import add_object, new_scene
 
-    b = trimesh.creation.box((0.04, 0.04, 0.04))
     moved = {}
     for cap in (0.1, 1e32):
         p = dict(params, max_depenetration_velocity=cap)
@@ -366,7 +365,7 @@ def test_depenetration_is_capped(params):
         for x in (0.0, 0.035):  # 5 mm overlap along x
             T = np.eye(4)
             T[0, 3] = x
-            bodies.append(add_object(scene, [b.vertices], T, 0.2, b.volume, p))
+            bodies.append(add_object(scene, box_model((0.04, 0.04, 0.04)), T, p))
         scene.step()
         moved[cap] = max(abs(float(body.entity.pose.p[0]) - x) for body, x in zip(bodies, (0.0, 0.035)))
     dt = params["dt"]

@@ -27,6 +27,7 @@ from scipy.spatial import ConvexHull
 
 from ..mesh.metrics import point_to_mesh, surface_distance
 from ..store import Array
+from .protocol import inertia_per_kg
 
 
 #: PhysX cooks a convex mesh with at most this many vertices (its vertexLimit, 255).
@@ -183,14 +184,17 @@ def decompose(mesh: trimesh.Trimesh, params: dict, seed: int) -> list[np.ndarray
 
 def hull_arrays(hulls: list[np.ndarray], mesh: trimesh.Trimesh, params: dict | None = None,
                 seed: int = 0) -> tuple[dict[str, Array], dict]:
-    """Hulls as flat vertices with exclusive cumulative ends, plus the mesh's mass properties and,
+    """Hulls as flat vertices with exclusive cumulative ends, plus the mesh's mass properties (its
+    volume, centre of mass and inertia per kg, which the engines give the body whatever the parts'
+    overlap: ``hull_volume_ratio`` is the parts' volume sum over the mesh's) and,
     with ``params``, the union's surface distance to the mesh (``surface``) and its bound."""
     ends = np.cumsum([len(h) for h in hulls]).astype(np.int64)
     verts = np.concatenate(hulls) if hulls else np.zeros((0, 3))
     hull_volume = float(sum(trimesh.convex.convex_hull(h).volume for h in hulls))
     record = {"parts": len(hulls), "mesh_volume_m3": float(mesh.volume),
               "hull_volume_ratio": hull_volume / float(mesh.volume),
-              "center_mass": np.asarray(mesh.center_mass).tolist()}
+              "center_mass": np.asarray(mesh.center_mass).tolist(),
+              "inertia_per_kg_m2": inertia_per_kg(mesh).tolist()}
     if params is not None and hulls:
         rng = np.random.default_rng(np.random.SeedSequence([int(seed), 2]))
         surface = union_distance(mesh, hulls, params["distance_samples"], rng)

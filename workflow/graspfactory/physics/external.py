@@ -27,7 +27,7 @@ from ..mesh.repair import repair
 from ..objects import SELF_DESCRIBING, load_mesh_file, metres_per_unit
 from ..store import Array, provenance, store_digest, write_store
 from .decompose import decompose
-from .protocol import ObjectModel, object_mass
+from .protocol import ObjectModel, inertia_per_kg, object_mass
 from .robust import trials_for
 from .stages import SUPPORT_MODES, evaluate_robust, protocol_for, robust_arrays, robust_summary, support_starts
 
@@ -129,7 +129,7 @@ def external_mesh(mesh_path: str | Path, scale: float, repair_params: dict, deco
 
 def external_object(repaired, hulls, params: dict) -> ObjectModel:
     return ObjectModel(hulls, object_mass(params, repaired.volume), float(repaired.volume), np.asarray(repaired.center_mass),
-                       repaired.vertices, repaired.faces)
+                       repaired.vertices, repaired.faces, inertia_per_kg(repaired))
 
 
 def against_reference(ours: np.ndarray, ref: np.ndarray) -> dict:

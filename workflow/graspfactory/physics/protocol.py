@@ -103,9 +103,27 @@ def part_density(hulls: list[np.ndarray], mass: float, volume: float) -> float:
     return float(mass) / (total if total > 0 else float(volume))
 
 
+def inertia_per_kg(mesh) -> np.ndarray:
+    """The inertia tensor (3, 3) of a closed mesh as a uniform solid, about its centre of mass in
+    its own frame, per kg of its mass (m^2): trimesh's moment of inertia at density 1, whose mass
+    is the volume."""
+    return np.asarray(mesh.moment_inertia, dtype=np.float64) / float(mesh.volume)
+
+
+def principal_inertia(inertia: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """An inertia tensor's principal moments (3,) and axes: a right-handed rotation (3, 3) whose
+    columns are the axes, so that ``inertia = R diag(moments) R^T`` (what PhysX takes)."""
+    moments, axes = np.linalg.eigh(0.5 * (np.asarray(inertia, dtype=np.float64) + np.asarray(inertia).T))
+    if np.linalg.det(axes) < 0:
+        axes[:, 2] = -axes[:, 2]
+    return moments, axes
+
+
 @dataclass
 class ObjectModel:
-    """What physics needs of an object: convex parts (object frame), mass, volume, mesh."""
+    """What physics needs of an object: convex parts (object frame) for contacts, and the mass
+    properties of the part itself: its mass, volume, centre of mass and inertia (the repaired
+    mesh's, never the parts', which overlap: every engine sets them on the body as they are here)."""
 
     hulls: list[np.ndarray]
     mass: float
@@ -113,11 +131,25 @@ class ObjectModel:
     com: np.ndarray
     vertices: np.ndarray | None = None  # for recordings
     faces: np.ndarray | None = None
+    #: the part's inertia about ``com`` per kg (m^2, object frame; :func:`inertia_per_kg` of the
+    #: repaired mesh). None: the solid union of the hulls' (an object given as convex parts alone,
+    #: as the tests' boxes are; the union, not the sum, so overlaps count once)
+    inertia_per_kg: np.ndarray | None = None
 
     @cached_property
     def density(self) -> float:
         """kg/m^3 of the convex parts (:func:`part_density`), computed once per object."""
         return part_density(self.hulls, self.mass, self.volume)
+
+    @cached_property
+    def inertia(self) -> np.ndarray:
+        """kg m^2 (3, 3): the part's inertia tensor about ``com`` at ``mass``, object frame."""
+        per_kg = self.inertia_per_kg
+        if per_kg is None:
+            from .decompose import hull_union
+
+            per_kg = inertia_per_kg(hull_union(self.hulls))
+        return float(self.mass) * np.asarray(per_kg, dtype=np.float64)
 
 
 @dataclass

@@ -44,7 +44,11 @@ def object_model(convex_store: str, mesh_store: str | None, params: dict) -> Obj
     meta = read_meta(convex_store)
     hulls = read_hulls(read_arrays(convex_store))
     volume = float(meta["record"]["mesh_volume_m3"])
-    model = ObjectModel(hulls, object_mass(params, volume), volume, np.asarray(meta["record"]["center_mass"]))
+    if "inertia_per_kg_m2" not in meta["record"]:
+        raise ValueError(f"{convex_store}: a decompose store from before the part's inertia was recorded "
+                         "(record.inertia_per_kg_m2); rebuild it (snakemake --forcerun decompose)")
+    model = ObjectModel(hulls, object_mass(params, volume), volume, np.asarray(meta["record"]["center_mass"]),
+                        inertia_per_kg=np.asarray(meta["record"]["inertia_per_kg_m2"]))
     if mesh_store:
         m = read_mesh(mesh_store)
         model.vertices, model.faces = m.vertices, m.faces

@@ -11,8 +11,8 @@ hand and the object the SAPIEN engine builds, in MuJoCo's terms:
   force range the drive's limit), a joint equality per coupling. The hand's geoms collide with
   the object only, never with each other. Gravity is compensated on every hand body
   (``gravcomp``), as SAPIEN disables it there.
-- The object: a free body of mesh geoms, one per convex part, at the uniform density at which
-  they weigh the object's mass together (``protocol.part_density``);
+- The object: a free body of mesh geoms, one per convex part (its contacts), its mass, centre of
+  mass and inertia the part's, set explicitly (``protocol.ObjectModel``; the parts overlap);
   its gravity is compensated while the hand closes and switched on when closing ends. Its free
   joint is aligned with its inertial frame (``freejoint align``: the body frame at the centre of
   mass, along the principal axes), as PhysX integrates a body about its centre of mass and as
@@ -106,8 +106,7 @@ def model_spec(obj: ObjectModel, gripper: Gripper, params: dict, sensors: bool =
     (``sensors``; MJX reads its contacts itself).
 
     ``dummy_parts``: that many more parts on the object (named on from its own, ``part{k}``...),
-    each a 1 cm cube :data:`DUMMY_DISTANCE` from the object's origin, massless (density 0: the
-    body's mass, centre of mass and inertia are its parts') and colliding as the parts do, so
+    each a 1 cm cube :data:`DUMMY_DISTANCE` from the object's origin, massless (the body's mass, centre of mass and inertia are set from the part, explicitly) and colliding as the parts do, so
     that it is in the same geom pairs but never touches the hand. The MJX engine pads objects
     with them to a shape class's number of parts (so that one compile serves many objects)."""
     import mujoco
@@ -157,8 +156,13 @@ def model_spec(obj: ObjectModel, gripper: Gripper, params: dict, sensors: bool =
             if b.rotation is not None:
                 geom.quat = _quat(b.rotation)
             _contact(geom, params)
-    # the object, its convex parts at uniform density; its free joint aligned with its inertial frame
-    body = spec.worldbody.add_body(name="object")
+    # the object: its convex parts for contacts; its mass, centre of mass and inertia the part's
+    # (obj's: the repaired mesh's), explicit, not the parts' (MuJoCo sums the geoms', so an overlap
+    # would count twice); its free joint aligned with that inertial frame
+    I = obj.inertia
+    body = spec.worldbody.add_body(name="object", explicitinertial=True, mass=float(obj.mass),
+                                   ipos=np.asarray(obj.com, dtype=np.float64).tolist(),
+                                   fullinertia=[I[0, 0], I[1, 1], I[2, 2], I[0, 1], I[0, 2], I[1, 2]])
     body.add_freejoint(name="object", align=mujoco.mjtAlignFree.mjALIGNFREE_TRUE)
     body.add_site(name="object_frame")
     cube = np.array([[DUMMY_DISTANCE + x, y, z] for x in (-0.005, 0.005) for y in (-0.005, 0.005) for z in (-0.005, 0.005)])

@@ -43,7 +43,8 @@ from scipy.spatial.transform import Rotation
 
 from ...grippers import Gripper
 from ..hand import LINK_INERTIA, VIRTUAL_MASS, HandModel, hand_model
-from ..protocol import (VIRTUAL, BatchRun, Check, ObjectModel, Outcome, open_width, part_density, per_gripper, world_from_gripper_start)
+from ..protocol import (VIRTUAL, BatchRun, Check, ObjectModel, Outcome, open_width, per_gripper, principal_inertia,
+                        world_from_gripper_start)
 from ..robust import NOMINAL, apply
 
 #: the collision group 2 bit every hand shape of a fitted linkage carries (no self-collision)
@@ -137,18 +138,17 @@ def _torsional_patch(shape, params: dict) -> None:
         shape.set_min_patch_radius(r_min)
 
 
-def add_object(scene: sapien.Scene, hulls: list[np.ndarray], world_from_object: np.ndarray,
-               mass: float, volume: float, params: dict, density: float | None = None) -> px.PhysxRigidDynamicComponent:
-    """The object: one dynamic body of convex parts at the uniform density at which they weigh
-    ``mass`` together (:func:`~..protocol.part_density`; ``density`` where the caller has it), its
-    mass exactly ``mass``."""
+def add_object(scene: sapien.Scene, obj: ObjectModel, world_from_object: np.ndarray, params: dict) -> px.PhysxRigidDynamicComponent:
+    """The object: one dynamic body of convex parts (its contacts) whose mass, centre of mass and
+    inertia are the part's (``obj``: the repaired mesh's), set on the body, not derived by PhysX
+    from the parts, which overlap (PhysX sums each shape's mass properties at its density, so an
+    overlap counts twice: the centre of mass moves towards it)."""
     mat = px.PhysxMaterial(params["friction"], params["friction"], 0.0)
     body = px.PhysxRigidDynamicComponent()
-    density = part_density(hulls, mass, volume) if density is None else density
-    for verts in hulls:
+    for verts in obj.hulls:
         shape = px.PhysxCollisionShapeConvexMesh(np.ascontiguousarray(verts, dtype=np.float32),
                                                  np.ones(3, dtype=np.float32), mat)
-        shape.set_density(density)
+        shape.set_density(obj.density)  # overridden below; PhysX needs a positive one to add the body
         _torsional_patch(shape, params)
         body.attach(shape)
     body.set_disable_gravity(True)
@@ -160,17 +160,13 @@ def add_object(scene: sapien.Scene, hulls: list[np.ndarray], world_from_object: 
     ent.add_component(body)
     ent.set_pose(to_pose(world_from_object))
     scene.add_entity(ent)
-    # PhysX cooks each hull into its own convex mesh (measured on the default objects: the given
-    # hulls' vertices lie up to 0.7 mm outside the cooked ones, 4-7% of the volume on average), so
-    # the mass it derives from the density falls short: the body takes the object's mass, its
-    # inertia scaled with it
-    m0 = float(body.mass)
-    if m0 > 0 and abs(m0 - mass) > 1e-9 * mass:
-        inertia = np.asarray(body.inertia, dtype=np.float64) * (mass / m0)
-        body.set_mass(float(mass))
-        body.set_inertia(inertia.astype(np.float32))
+    moments, axes = principal_inertia(obj.inertia)
+    frame = np.eye(4)
+    frame[:3, :3], frame[:3, 3] = axes, obj.com
+    body.set_mass(float(obj.mass))
+    body.set_cmass_local_pose(to_pose(frame))
+    body.set_inertia(moments.astype(np.float32))
     return body
-
 
 
 @dataclass
@@ -311,7 +307,7 @@ class _World:
         self.opened = open_width(g, width, p)
         W_g = world_from_gripper_start(g, width)
         self.scene = new_scene(p, pcm_for(p, g.name))
-        self.body = add_object(self.scene, obj.hulls, W_g @ np.linalg.inv(T), obj.mass, obj.volume, p, obj.density)
+        self.body = add_object(self.scene, obj, W_g @ np.linalg.inv(T), p)
         self.ent = self.body.entity
         self.hand = build_hand(self.scene, g, W_g, self.opened, p)
         self.finger_of = _finger_index(self.hand)
@@ -483,7 +479,7 @@ def simulate(obj: ObjectModel, gripper: Gripper, object_from_gripper: np.ndarray
 
 
 def _com_world(body) -> np.ndarray:
-    """The object's centre of mass (as PhysX has it, from the convex parts) in the world frame."""
+    """The object's centre of mass (the part's, as add_object set it) in the world frame."""
     com = to_matrix(body.entity.pose) @ np.append(np.asarray(body.cmass_local_pose.p, dtype=np.float64), 1.0)
     return com[:3]
 
