@@ -106,11 +106,11 @@ def test_diagonal_edge_grasp_holds_with_flat_pads(panda, params):
     assert o.success, o
 
 
-@pytest.mark.xfail(strict=True, reason=(
-    "known defect (docs/decisions.md, the Panda at 40 position iterations): at the Panda's 40 position iterations the pad's edge, pressed on a "
-    "cylinder at an 8 degree lean (inside the 16.7 degree cone at friction 0.3), creeps sideways out of the grip; "
-    "it held at 15. Over a sweep of leans 2-28 degrees at friction 0.3 and 0.5 the pad-edge labels are right in "
-    "10 (15 iterations), 11 (40) and 13 (50) of 14 cases: the pad-edge contact is converged at none of them"))
+# Was a known defect (strict xfail) at the Panda's 40 position iterations: the pad's edge crept
+# sideways out of the grip at the 8 degree lean. It holds since the body's centre of mass and
+# inertia are the part's (the cylinder's 256-vertex hull, which PhysX cooks to at most 255, had
+# given the body the cooked hull's): the pad-edge contact is not converged (docs/decisions.md),
+# so this case sits near an edge, and the test says so if it tips back.
 def test_friction_cone_on_a_cylinder(panda, params):
     """A chord grasp on a cylinder (axis along the approach). Flat pads touch a cylinder at its
     tangent line whenever the pad covers it, which is always antipodal; so the cylinder's axis is
