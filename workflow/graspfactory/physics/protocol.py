@@ -87,11 +87,12 @@ def object_mass(params: dict, volume: float) -> float:
 
 
 def part_density(hulls: list[np.ndarray], mass: float, volume: float) -> float:
-    """kg/m^3 at which the convex parts together weigh ``mass``. The parts overlap and bulge a
-    little past the surface, so their volumes add up to more than the repaired volume (1.00-1.20
-    times on the default objects, 1.32 on ACRONYM's Mug): at the repaired volume's density the
-    simulated part would be that much heavier than its mass. ``volume`` is the fallback where the
-    parts enclose none (a flat part, which the engines then reject with their own error)."""
+    """kg/m^3 at which the convex parts together weigh ``mass``: the density each part's shape is
+    given (PhysX needs one to add the body; MuJoCo's geoms carry one). It no longer decides the
+    body's mass properties, which every engine sets from the part (:class:`ObjectModel`): the parts
+    overlap and bulge a little past the surface (their volumes add up to 1.00-1.20 times the
+    repaired volume on the default objects, 1.32 on ACRONYM's Mug). ``volume`` is the fallback where
+    the parts enclose none (a flat part, which the engines then reject with their own error)."""
     from scipy.spatial import ConvexHull, QhullError
 
     total = 0.0
