@@ -112,22 +112,14 @@ def inertia_per_kg(mesh) -> np.ndarray:
 
 
 def principal_inertia(inertia: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """An inertia tensor's principal moments (3,) and axes: a right-handed rotation (3, 3) whose
-    columns are the axes, so that ``inertia = R diag(moments) R^T`` (what PhysX takes). The axes
-    are the ones nearest the object's own (each column matched to the frame axis it lies closest
-    to, pointing its way), so an axis-aligned part keeps the identity frame PhysX gives it: PhysX's
-    outcome depends on which principal frame it is handed (measured: a 16 cm box held at its
-    centre of mass turned 0.044 rad about the closing axis with the identity frame, 0.091 rad with
-    the same tensor in a permuted frame)."""
-    from scipy.optimize import linear_sum_assignment
-
+    """An inertia tensor's principal moments (3,), ascending, and axes: a right-handed rotation
+    (3, 3) whose columns are the axes, so that ``inertia = R diag(moments) R^T`` (what PhysX
+    takes). PhysX's outcomes depend on which of the frames of one tensor it is handed, on cases
+    at the edge of a label (docs/decisions.md, the body's mass properties): this ascending order
+    is kept because the other frame tried turned a known-answer case, not for being more right."""
     moments, axes = np.linalg.eigh(0.5 * (np.asarray(inertia, dtype=np.float64) + np.asarray(inertia).T))
-    _, col = linear_sum_assignment(-np.abs(axes))  # frame axis i <- the eigenvector nearest it
-    moments, axes = moments[col], axes[:, col]
-    axes = axes * np.where(np.diag(axes) < 0, -1.0, 1.0)
     if np.linalg.det(axes) < 0:
-        k = int(np.argmin(np.abs(np.diag(axes))))
-        axes[:, k] = -axes[:, k]
+        axes[:, 2] = -axes[:, 2]
     return moments, axes
 
 
