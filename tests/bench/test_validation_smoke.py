@@ -64,8 +64,9 @@ def test_analytic(tmp_path):
     assert s["linear_by_shape"]["cylinder"] == {"cases": 0}
     assert s["linear"]["agree_clear"] == 1.0 and s["rotation_label"]["cases"] == s["rotation_still"]["cases"] == 2
     # held off its centre of mass, it turns; held at it, it turns at least ten times less. (Whether
-    # that little is under turn_threshold_rad is numerical noise: the same tensor to 1e-7 turned
-    # the box 0.044 rad with PhysX's own inertia and 0.059 rad with the part's; docs/decisions.md)
+    # that little is under turn_threshold_rad is numerical noise: one tensor, to 1e-7, turned the
+    # box 0.044 rad in PhysX's own frame, 0.059 in the identity frame and 0.091 in the ascending
+    # frame the engine now hands PhysX; docs/decisions.md)
     assert not rotation[1]["still"] and rotation[1]["turn_rad"] > d["turn_threshold_rad"]
     assert rotation[0]["success"] and rotation[0]["turn_rad"] < rotation[1]["turn_rad"] / 10
     assert all(v == [] for v in s["monotonicity_violations"].values())
