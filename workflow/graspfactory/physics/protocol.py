@@ -136,24 +136,26 @@ class ObjectModel:
     vertices: np.ndarray | None = None  # for recordings
     faces: np.ndarray | None = None
     #: the part's inertia about ``com`` per kg (m^2, object frame; :func:`inertia_per_kg` of the
-    #: repaired mesh). None: the solid union of the hulls' (an object given as convex parts alone,
-    #: as the tests' boxes are; the union, not the sum, so overlaps count once)
+    #: repaired mesh). Left out: the solid union of the hulls' (an object given as convex parts
+    #: alone, as the tests' boxes are; the union, not the sum, so overlaps count once), filled in
+    #: once here, so that a trial's copy (``robust.apply``, ``dataclasses.replace``) keeps it
     inertia_per_kg: np.ndarray | None = None
+
+    def __post_init__(self):
+        if self.inertia_per_kg is None:
+            from .decompose import hull_union
+
+            self.inertia_per_kg = inertia_per_kg(hull_union(self.hulls))
 
     @cached_property
     def density(self) -> float:
         """kg/m^3 of the convex parts (:func:`part_density`), computed once per object."""
         return part_density(self.hulls, self.mass, self.volume)
 
-    @cached_property
+    @property
     def inertia(self) -> np.ndarray:
         """kg m^2 (3, 3): the part's inertia tensor about ``com`` at ``mass``, object frame."""
-        per_kg = self.inertia_per_kg
-        if per_kg is None:
-            from .decompose import hull_union
-
-            per_kg = inertia_per_kg(hull_union(self.hulls))
-        return float(self.mass) * np.asarray(per_kg, dtype=np.float64)
+        return float(self.mass) * np.asarray(self.inertia_per_kg, dtype=np.float64)
 
 
 @dataclass

@@ -106,7 +106,8 @@ def model_spec(obj: ObjectModel, gripper: Gripper, params: dict, sensors: bool =
     (``sensors``; MJX reads its contacts itself).
 
     ``dummy_parts``: that many more parts on the object (named on from its own, ``part{k}``...),
-    each a 1 cm cube :data:`DUMMY_DISTANCE` from the object's origin, massless (the body's mass, centre of mass and inertia are set from the part, explicitly) and colliding as the parts do, so
+    each a 1 cm cube :data:`DUMMY_DISTANCE` from the object's origin, massless (the body's mass,
+    centre of mass and inertia are set from the part, explicitly) and colliding as the parts do, so
     that it is in the same geom pairs but never touches the hand. The MJX engine pads objects
     with them to a shape class's number of parts (so that one compile serves many objects)."""
     import mujoco
