@@ -42,7 +42,7 @@ from graspfactory import seeds  # noqa: E402
 from graspfactory.config import load_config  # noqa: E402
 from graspfactory.grippers import load_gripper  # noqa: E402
 from graspfactory.objects import read_manifest  # noqa: E402
-from graspfactory.physics.decompose import decompose, surface_bound_m, union_distance  # noqa: E402
+from graspfactory.physics.decompose import decompose, surface_bound, union_distance, within_bound  # noqa: E402
 from graspfactory.physics.external import external_object  # noqa: E402
 from graspfactory.physics.protocol import per_gripper  # noqa: E402
 from graspfactory.physics.stages import choose, evaluate_grasps  # noqa: E402
@@ -100,16 +100,16 @@ def main(argv: list[str] | None = None):
         rng = np.random.default_rng(0)
         d_old = union_distance(mesh, old, after["distance_samples"], rng)
         d_new = union_distance(mesh, new, after["distance_samples"], np.random.default_rng(0))
-        bound = 1000 * surface_bound_m(mesh, after)
+        bound = surface_bound(after)
         row = {"object": oid, "faces": len(mesh.faces), "diag_mm": 1000 * float(np.linalg.norm(mesh.extents)),
                "before_parts": len(old), "before_wall_s": old_wall, "before_cpu_s": old_cpu,
                "after_parts": len(new), "after_wall_s": new_wall, "after_cpu_s": new_cpu,
-               "bound_mm": bound, "statistic": after["surface_statistic"]}
+               "bound_p99_mm": bound["p99_mm"], "bound_max_mm": bound["hausdorff_mm"]}
         for tag, d in (("before", d_old), ("after", d_new)):
             row.update({f"{tag}_chamfer_mm": d["chamfer_mm"], f"{tag}_p95_mm": d["p95_mm"],
-                        f"{tag}_hausdorff_mm": d["hausdorff_mm"],
+                        f"{tag}_p99_mm": d["p99_mm"], f"{tag}_hausdorff_mm": d["hausdorff_mm"],
                         f"{tag}_union_volume_ratio": d["union_volume_m3"] / float(mesh.volume),
-                        f"{tag}_within_bound": bool(d[after["surface_statistic"]] <= bound)})
+                        f"{tag}_within_bound": within_bound(d, after)})
         rows.append(row)
         print(f"  {oid:16s} before {len(old):3d} parts {old_cpu:7.2f} cpu-s   after {len(new):3d} parts "
               f"{new_cpu:6.2f} cpu-s  chamfer {d_old['chamfer_mm']:.3f} -> {d_new['chamfer_mm']:.3f} mm", file=sys.stderr)
@@ -134,7 +134,7 @@ def main(argv: list[str] | None = None):
                                "before_success": int(sa.sum()), "after_success": int(sb.sum())})
             print(f"    {g:14s} {len(reps)} grasps, agreement {label_rows[-1]['agreement']}", file=sys.stderr)
     cols = ["object", "faces", "diag_mm", "before_parts", "before_cpu_s", "before_wall_s", "after_parts", "after_cpu_s",
-            "after_wall_s", "before_chamfer_mm", "after_chamfer_mm", "after_p95_mm", "after_hausdorff_mm", "bound_mm",
+            "after_wall_s", "before_chamfer_mm", "after_chamfer_mm", "after_p95_mm", "after_p99_mm", "after_hausdorff_mm",
             "after_within_bound"]
     print(table(rows, cols))
     summary = {}

@@ -122,13 +122,13 @@ def test_dataset(tmp_path):
 
 
 def test_decompose(tmp_path):
-    """The smoke object decomposed before and after, its parts within the bound after, and the
+    """The smoke object decomposed before and after, its parts' distance to the surface, and the
     labels of two grasps per gripper compared between the two decompositions."""
     d = run_bench("perf/bench_decompose.py", [], tmp_path)
     (r,) = d["rows"]
     assert r["object"] == SMOKE_OBJECT and r["before_parts"] >= 1 and r["after_parts"] >= 1
-    assert positive(r["before_wall_s"], r["after_wall_s"], r["bound_mm"], r["after_chamfer_mm"])
-    assert r["after_hausdorff_mm"] >= r["after_p95_mm"] >= 0
+    assert positive(r["before_wall_s"], r["after_wall_s"], r["bound_p99_mm"], r["bound_max_mm"], r["after_chamfer_mm"])
+    assert r["after_hausdorff_mm"] >= r["after_p99_mm"] >= r["after_p95_mm"] >= 0
     assert [(x["object"], x["gripper"], x["grasps"]) for x in d["labels"]] == [(SMOKE_OBJECT, g, 2) for g in GRIPPERS]
     assert all(unit(x["agreement"]) and 0 <= x["same"] <= 2 for x in d["labels"])
     s = d["summary"]

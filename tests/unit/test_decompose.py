@@ -5,8 +5,9 @@ import pytest
 import trimesh
 
 from conftest import REPO, annulus
+from graspfactory.errors import Rejection
 from graspfactory.physics.decompose import (PHYSX_HULL_VERTICES, decompose, hull_arrays, hull_union, hull_vertex_cap,
-                                            merge_hulls, surface_bound_m, union_distance)
+                                            merge_hulls, surface_bound, union_distance, within_bound)
 
 
 @pytest.fixture(scope="module")
@@ -25,20 +26,40 @@ def test_a_convex_part_is_its_own_hull_without_a_search(params):
     assert rec["surface"]["hausdorff_mm"] < 1e-6 and rec["surface_within_bound"]
 
 
-def test_a_concave_part_is_split_and_its_union_recorded_within_the_bound(params):
+def test_a_concave_part_is_split_and_its_union_recorded_against_the_bound(params):
     ring = annulus(0.015, 0.03, 0.02, sections=32)  # a single hull would fill the 3 cm bore
     hulls = decompose(ring, params, 3)
     assert len(hulls) > 3
     _, rec = hull_arrays(hulls, ring, params, 3)
     s = rec["surface"]
-    assert rec["parts"] == len(hulls)
-    assert rec["surface_bound_mm"] == pytest.approx(1000 * surface_bound_m(ring, params))
-    assert s[params["surface_statistic"]] <= rec["surface_bound_mm"] and rec["surface_within_bound"]
+    assert rec["parts"] == len(hulls) and s["samples"] == 2 * params["distance_samples"]
+    assert rec["surface_bound_mm"] == surface_bound(params) == {"p99_mm": params["max_p99_mm"],
+                                                                 "hausdorff_mm": params["max_surface_mm"]}
+    assert rec["surface_within_bound"] == (s["p99_mm"] <= params["max_p99_mm"]
+                                           and s["hausdorff_mm"] <= params["max_surface_mm"])
+    assert rec["representation"] == ("parts" if rec["surface_within_bound"] else "surface")
     # the bore stays open: the union's volume is the ring's, not the disc's
     assert s["union_volume_m3"] == pytest.approx(ring.volume, rel=0.15)
     # and the single hull would break the bound by far
     one = union_distance(ring, [ring.convex_hull.vertices], params["distance_samples"], np.random.default_rng(0))
-    assert one["hausdorff_mm"] > 10 and one["chamfer_mm"] > s["chamfer_mm"]
+    assert one["hausdorff_mm"] > 10 and one["chamfer_mm"] > s["chamfer_mm"] and not within_bound(one, params)
+
+
+@pytest.mark.parametrize("policy", ["surface", "parts", "reject"])
+def test_parts_out_of_the_bound_are_never_passed_on_silently(params, policy):
+    """A single hull of a ring fills its bore (phantom material 15 mm deep): the record says it is
+    out of bound, and the object gets its exact surface, is simulated on its parts (flagged later,
+    by the evaluate record), or is rejected with the figures."""
+    ring = annulus(0.015, 0.03, 0.02, sections=32)
+    p = dict(params, out_of_bound=policy)
+    if policy == "reject":
+        with pytest.raises(Rejection, match=r"mm \(99th percentile\).*over the bound") as e:
+            hull_arrays([ring.convex_hull.vertices], ring, p, 3, "ring")
+        assert e.value.stage == "decompose" and not e.value.record["surface_within_bound"]
+        return
+    _, rec = hull_arrays([ring.convex_hull.vertices], ring, p, 3, "ring")
+    assert not rec["surface_within_bound"] and rec["surface"]["hausdorff_mm"] > 10
+    assert rec["representation"] == policy
 
 
 def test_union_distance_measures_what_it_names():
@@ -102,7 +123,7 @@ def test_every_hull_of_the_elbow_joint_is_within_the_cap(config):
     # than merge_forced_max_added_rel of the volume are skipped: without that, 49 parts, one merge
     # added 54% of the volume and the union was 1.7 mm off the mesh
     _, rec = hull_arrays(hulls, mesh, params, seed)
-    assert rec["surface_within_bound"] and rec["hull_volume_ratio"] < 1.5
+    assert rec["surface"]["chamfer_mm"] < 0.5 and rec["hull_volume_ratio"] < 1.5
 
 
 def test_forced_merges_stop_at_the_added_volume_bound():

@@ -177,7 +177,7 @@ def read_acronym_object(path: str | os.PathLike, gripper: Gripper, flex_keys: li
         "grasps/trials": np.asarray(ours.get("trials", np.ones(n)), np.uint16),
         "grasps/nominal_success": np.asarray(ours.get("nominal_success", success), bool),
         "grasps/nominal_failure": np.asarray(ours.get("nominal_failure", np.where(success, 0, UNSPECIFIED)), np.uint8),
-        "grasps/failure_phase": np.full(n, -1, np.int8),
+        "grasps/failure_phase": np.full(n, -1, np.int8), "grasps/flagged": np.zeros(n, bool),
         **{f"grasps/{q}": np.full(n, np.nan, np.float32) for q in QUALITY_UNITS},
         "negatives/object_index": np.zeros(0, np.int32), "negatives/object_from_gripper": np.zeros((0, 4, 4)),
         "negatives/width": np.zeros(0), "negatives/width_mm": np.zeros(0, np.float32),
@@ -192,6 +192,8 @@ def read_acronym_object(path: str | os.PathLike, gripper: Gripper, flex_keys: li
         "triangles": rec["faces"], "vertices": rec["vertices"], "edge_length_mean": rec["edge_length_mean"],
         "edge_length_std": rec["edge_length_std"], "candidates": n, "collision_free": n, "evaluated": n,
         "successes": int(success.sum()),
+        # FleX's label, on the mesh ACRONYM simulated: not ours to judge
+        "simulated_as": "acronym", "parts_p99_mm": np.nan, "parts_max_mm": np.nan, "flagged": False,
     }
     return ObjectRows(path.stem, info, g, {"import": file_sha256(path)},
                       {f"grasps/source_quality/{k}": v for k, v in extra.items()})

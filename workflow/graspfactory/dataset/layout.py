@@ -66,6 +66,9 @@ GRASP_FIELDS: dict[str, Field] = {
     "nominal_success": Field("bool", (), ("grasp",), None, "trial 0, at the nominal settings, was held"),
     "nominal_failure": Field("uint8", (), ("grasp",), None, "trial 0's failure code"),
     "failure_phase": Field("int8", (), ("grasp",), None, "protocol phase of trial 0's failure (-1: none)"),
+    "flagged": Field("bool", (), ("grasp",), None,
+                     "its object's labels are flagged: simulated on convex parts out of the surface bound "
+                     "(objects/flagged)"),
     **{q: Field("float32", (), ("grasp",), u, "evaluator figure of trial 0 (NaN where not evaluated)")
        for q, u in QUALITY_UNITS.items()},
 }
@@ -103,6 +106,13 @@ OBJECT_FIELDS: dict[str, Field] = {
     "collision_free": Field("int64", (), ("object",)),
     "evaluated": Field("int64", (), ("object",)),
     "successes": Field("int64", (), ("object",)),
+    "simulated_as": Field(str, (), ("object",), None,
+                          "what the engine simulated: surface (the repaired mesh) or parts (its convex parts)"),
+    "parts_p99_mm": Field("float64", (), ("object",), "mm",
+                          "99th percentile of the convex parts' union's distance to the surface, both ways"),
+    "parts_max_mm": Field("float64", (), ("object",), "mm", "the largest such distance"),
+    "flagged": Field("bool", (), ("object",), None,
+                     "simulated on convex parts out of the surface bound (decompose.max_p99_mm, max_surface_mm)"),
     "rows_sha256": Field(str, (), ("object",), None, "sha256 of this object's rows (see dataset.merge)"),
 }
 

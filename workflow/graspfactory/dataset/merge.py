@@ -120,6 +120,9 @@ def gather_object(object_id: str, paths: dict[str, Path], negatives: bool = True
     nominal[gi] = ev["nominal_success"]
     nominal_failure = np.full(n, NOT_EVALUATED, np.uint8)
     nominal_failure[gi] = ev["nominal_failure"]
+    rec = ev_meta["record"]
+    flagged = bool(rec.get("flagged", False))
+    g.update({"grasps/flagged": np.full(n, flagged, bool)})
     g.update({"grasps/representative": rep_flag, "grasps/evaluated": evaluated, "grasps/success": success,
               "grasps/success_probability": prob, "grasps/trials": trials, "grasps/failure": failure,
               "grasps/nominal_success": nominal, "grasps/nominal_failure": nominal_failure,
@@ -142,7 +145,6 @@ def gather_object(object_id: str, paths: dict[str, Path], negatives: bool = True
                   "negatives/width_mm": np.zeros(0, np.float32), "negatives/colliding_parts": np.zeros(0, np.uint32)})
     g["mesh/vertices"] = mesh["vertices"].astype(np.float64)
     g["mesh/faces"] = mesh["faces"].astype(np.int32)
-    rec = ev_meta["record"]
     if rep.get("volume_m3") is None:
         # repair passes on only closed manifolds, whose volume is defined: a store without one was
         # not written by it, and a 0 would go on into the mass and the stats as if measured
@@ -157,6 +159,11 @@ def gather_object(object_id: str, paths: dict[str, Path], negatives: bool = True
         "edge_length_mean": float(rep["edge_length_mean"]), "edge_length_std": float(rep["edge_length_std"]),
         "candidates": int(cand_meta["candidates"]), "collision_free": n, "evaluated": int(len(gi)),
         "successes": int(np.count_nonzero(ev["success"])),
+        # stores from before the surface bound: simulated on their parts, unjudged
+        "simulated_as": str(rec.get("simulated_as", "parts")),
+        "parts_p99_mm": float(rec.get("parts_surface_mm", {}).get("p99_mm", np.nan)),
+        "parts_max_mm": float(rec.get("parts_surface_mm", {}).get("hausdorff_mm", np.nan)),
+        "flagged": flagged,
     }
     digests = {a: store_digest(p) for a, p in paths.items()}
     return ObjectRows(object_id, info, g, digests)

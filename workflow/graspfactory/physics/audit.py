@@ -53,8 +53,8 @@ def _external_model(store: Path, meta: dict, mesh_path: str | None):
                          "or give --mesh)")
     if store_digest(mesh_path) != meta["inputs"]["mesh"]:
         log.warning("audit: mesh (%s) changed since the evaluation; the label may not reproduce", mesh_path)
-    repaired, hulls = external_mesh(mesh_path, src["scale"], src["repair"], src["decompose"], meta["seed"])
-    return external_object(repaired, hulls, meta["params"])
+    repaired, hulls, record = external_mesh(mesh_path, src["scale"], src["repair"], src["decompose"], meta["seed"])
+    return external_object(repaired, hulls, meta["params"], record)
 
 
 def stored_trial(a: dict, grasp: int, trial: int) -> Trial:

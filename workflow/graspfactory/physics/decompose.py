@@ -14,7 +14,10 @@ are built from those arrays (SAPIEN's own file-based CoACD path crashed on parts
 
 Either way the parts' union is measured against the repaired mesh (:func:`union_distance`): the
 boolean union of the hulls (manifold3d) is sampled against the mesh's surface, both ways, and the
-figures (mm) go into the decompose store's record.
+figures (mm) go into the decompose store's record, with whether they are within the bound where
+fingers touch (:func:`within_bound`: the 99th percentile and the largest distance, not the mean: a
+part bridging a groove puts material where none is). An object out of bound is simulated on its
+exact surface where the engine can, or flagged, or rejected (:data:`OUT_OF_BOUND`): never silently.
 """
 
 from __future__ import annotations
@@ -25,7 +28,8 @@ import numpy as np
 import trimesh
 from scipy.spatial import ConvexHull
 
-from ..mesh.metrics import point_to_mesh, surface_distance
+from ..mesh.metrics import point_to_mesh
+from ..errors import Rejection
 from ..store import Array
 from .protocol import inertia_per_kg
 
@@ -43,37 +47,50 @@ def hull_union(hulls: list[np.ndarray]) -> trimesh.Trimesh:
                            np.asarray(m.tri_verts, dtype=np.int64), process=False)
 
 
-def union_distance(mesh: trimesh.Trimesh, hulls: list[np.ndarray], n: int, rng: np.random.Generator) -> dict:
-    """How far the surface of the parts' union lies from the mesh's (both ways, ``n`` samples each).
+def _both_ways(a: trimesh.Trimesh, b: trimesh.Trimesh, n: int, rng: np.random.Generator) -> np.ndarray:
+    """m: the distances of ``n`` area-weighted samples on ``a`` to ``b``'s surface and of ``n`` on
+    ``b`` to ``a``'s (missing material and phantom material alike)."""
+    pa, _ = trimesh.sample.sample_surface(a, n, seed=rng)
+    pb, _ = trimesh.sample.sample_surface(b, n, seed=rng)
+    return np.concatenate([point_to_mesh(pa, b), point_to_mesh(pb, a)])
 
-    Returns ``chamfer_mm``, ``p95_mm`` (95th percentile of all samples' distances, both ways),
-    ``hausdorff_mm`` and ``hausdorff_rel`` (of the mesh's bounding-box diagonal).
+
+def _figures(d: np.ndarray, mesh: trimesh.Trimesh) -> dict:
+    return {"samples": int(len(d)), "chamfer_mm": 1000.0 * float(d.mean()),
+            "p95_mm": 1000.0 * float(np.percentile(d, 95)), "p99_mm": 1000.0 * float(np.percentile(d, 99)),
+            "hausdorff_mm": 1000.0 * float(d.max()), "hausdorff_rel": float(d.max()) / float(np.linalg.norm(mesh.extents))}
+
+
+def union_distance(mesh: trimesh.Trimesh, hulls: list[np.ndarray], n: int, rng: np.random.Generator) -> dict:
+    """How far the surface of the parts' union lies from the mesh's: ``n`` samples on each
+    surface, measured to the other (``samples`` = 2n in all).
+
+    Returns ``chamfer_mm`` (mean), ``p95_mm``, ``p99_mm`` (percentiles of all samples' distances),
+    ``hausdorff_mm`` (their largest) and ``hausdorff_rel`` (of the mesh's bounding-box diagonal),
+    and the union's volume.
     """
     union = hull_union(hulls)
-    pa, _ = trimesh.sample.sample_surface(mesh, n, seed=rng)
-    pb, _ = trimesh.sample.sample_surface(union, n, seed=rng)
-    d = np.concatenate([point_to_mesh(pa, union), point_to_mesh(pb, mesh)])
-    diag = float(np.linalg.norm(mesh.extents))
-    return {"chamfer_mm": 1000.0 * float(d.mean()), "p95_mm": 1000.0 * float(np.percentile(d, 95)),
-            "p99_mm": 1000.0 * float(np.percentile(d, 99)), "hausdorff_mm": 1000.0 * float(d.max()),
-            "hausdorff_rel": float(d.max()) / diag, "union_volume_m3": float(union.volume)}
+    return {**_figures(_both_ways(mesh, union, n, rng), mesh), "union_volume_m3": float(union.volume)}
 
 
-def surface_bound_m(mesh: trimesh.Trimesh, params: dict) -> float:
-    """The bound on the union's surface distance: ``max_surface_mm`` or ``max_surface_rel`` of the
-    diagonal, whichever is smaller (m)."""
-    return min(params["max_surface_mm"] / 1000.0, params["max_surface_rel"] * float(np.linalg.norm(mesh.extents)))
+def surface_bound(params: dict) -> dict:
+    """The bound on the union's distance to the surface, in mm: its 99th percentile and its
+    largest, on ``distance_samples`` samples each way."""
+    return {"p99_mm": float(params["max_p99_mm"]), "hausdorff_mm": float(params["max_surface_mm"])}
+
+
+def within_bound(surface: dict, params: dict) -> bool:
+    """Whether figures of :func:`union_distance` meet :func:`surface_bound`."""
+    return all(surface[k] <= v for k, v in surface_bound(params).items())
 
 
 def convex_enough(mesh: trimesh.Trimesh, params: dict, rng: np.random.Generator) -> np.ndarray | None:
     """The mesh's convex hull's vertices when that hull lies within the surface bound of the mesh
-    everywhere (Hausdorff of ``distance_samples`` samples each way) and has at most PhysX's 255
-    vertices, else None."""
+    (:func:`within_bound`) and has at most PhysX's 255 vertices, else None."""
     hull = mesh.convex_hull
     if len(hull.vertices) > PHYSX_HULL_VERTICES:
         return None  # PhysX would cook it down to its limit, so it would no longer be this hull
-    d = surface_distance(mesh, hull, params["distance_samples"], rng)
-    if d["hausdorff_m"] <= surface_bound_m(mesh, params):
+    if within_bound(_figures(_both_ways(mesh, hull, params["distance_samples"], rng), mesh), params):
         return np.asarray(hull.vertices, dtype=np.float64)
     return None
 
@@ -182,12 +199,23 @@ def decompose(mesh: trimesh.Trimesh, params: dict, seed: int) -> list[np.ndarray
     return hulls
 
 
+#: what an object whose parts stay out of the surface bound gets (``decompose.out_of_bound``):
+#: ``surface``: the engines that collide a moving body's exact surface simulate the repaired mesh
+#: itself (SAPIEN: PhysX's SDF of the triangle mesh), the others the parts, flagged; ``parts``:
+#: every engine simulates the parts, and the object's labels are flagged; ``reject``: the object
+#: is rejected with its figures
+OUT_OF_BOUND = ("surface", "parts", "reject")
+
+
 def hull_arrays(hulls: list[np.ndarray], mesh: trimesh.Trimesh, params: dict | None = None,
-                seed: int = 0) -> tuple[dict[str, Array], dict]:
+                seed: int = 0, object_id: str = "?") -> tuple[dict[str, Array], dict]:
     """Hulls as flat vertices with exclusive cumulative ends, plus the mesh's mass properties (its
     volume, centre of mass and inertia per kg, which the engines give the body whatever the parts'
     overlap: ``hull_volume_ratio`` is the parts' volume sum over the mesh's) and,
-    with ``params``, the union's surface distance to the mesh (``surface``) and its bound."""
+    with ``params``, the union's surface distance to the mesh (``surface``), its bound, whether it
+    is within it, and the representation the simulators get (``representation``: ``parts``, or
+    ``surface`` for an object out of bound under ``out_of_bound: surface``; out of bound under
+    ``reject``, a :class:`~graspfactory.errors.Rejection`)."""
     ends = np.cumsum([len(h) for h in hulls]).astype(np.int64)
     verts = np.concatenate(hulls) if hulls else np.zeros((0, 3))
     hull_volume = float(sum(trimesh.convex.convex_hull(h).volume for h in hulls))
@@ -198,10 +226,20 @@ def hull_arrays(hulls: list[np.ndarray], mesh: trimesh.Trimesh, params: dict | N
     if params is not None and hulls:
         rng = np.random.default_rng(np.random.SeedSequence([int(seed), 2]))
         surface = union_distance(mesh, hulls, params["distance_samples"], rng)
-        bound_mm = 1000.0 * surface_bound_m(mesh, params)
         record["surface"] = surface
-        record["surface_bound_mm"] = bound_mm
-        record["surface_within_bound"] = bool(surface[params["surface_statistic"]] <= bound_mm)
+        record["surface_bound_mm"] = surface_bound(params)
+        record["surface_within_bound"] = within_bound(surface, params)
+        record["representation"] = "parts"
+        if not record["surface_within_bound"]:
+            policy = params["out_of_bound"]
+            if policy == "reject":
+                raise Rejection(object_id, "decompose",
+                                f"the convex parts' union lies {surface['p99_mm']:.2f} mm (99th percentile) and "
+                                f"{surface['hausdorff_mm']:.2f} mm (largest) from the surface, over the bound of "
+                                f"{params['max_p99_mm']} and {params['max_surface_mm']} mm "
+                                "(decompose.out_of_bound: reject)", record)
+            if policy == "surface":
+                record["representation"] = "surface"
     return {"hull_vertices": Array(verts, ("vertex", "xyz"), "m"),
             "hull_ends": Array(ends, ("hull",), None, {"description": "exclusive cumulative ends into hull_vertices"})}, record
 

@@ -26,7 +26,7 @@ from ..grippers import find_gripper, load_gripper
 from ..mesh.repair import repair
 from ..objects import SELF_DESCRIBING, load_mesh_file, metres_per_unit
 from ..store import Array, provenance, store_digest, write_store
-from .decompose import decompose
+from .decompose import decompose, hull_arrays
 from .protocol import ObjectModel, inertia_per_kg, object_mass
 from .robust import trials_for
 from .stages import SUPPORT_MODES, evaluate_robust, protocol_for, robust_arrays, robust_summary, support_starts
@@ -117,19 +117,27 @@ def mesh_scale(units: str | None, grasp_file: dict, mesh_path: str | Path) -> fl
 def external_mesh(mesh_path: str | Path, scale: float, repair_params: dict, decompose_params: dict, seed: int,
                   object_id: str | None = None):
     """The object as ``evaluate-grasps`` simulates it: import, repair and decompose, seeded by
-    ``object_id`` (default: the mesh's name). Returns (repaired mesh, convex parts). ``audit``
-    rebuilds it with the same call."""
+    ``object_id`` (default: the mesh's name). Returns (repaired mesh, convex parts, the decompose
+    record: the parts' distance to the surface and the representation the simulators get).
+    ``audit`` rebuilds it with the same call."""
     object_id = object_id or Path(mesh_path).stem
     mesh, _ = load_mesh_file(mesh_path, scale, object_id)
     repaired, _ = repair(mesh, repair_params, object_id, seeds.int_seed_for(seed, object_id, "repair"),
                          seeds.rng_for(seed, object_id, "repair", "distance"))
-    hulls = decompose(repaired, decompose_params, seeds.int_seed_for(seed, object_id, "evaluate", "decompose"))
-    return repaired, hulls
+    dseed = seeds.int_seed_for(seed, object_id, "evaluate", "decompose")
+    hulls = decompose(repaired, decompose_params, dseed)
+    _, record = hull_arrays(hulls, repaired, decompose_params, dseed, object_id)
+    return repaired, hulls, record
 
 
-def external_object(repaired, hulls, params: dict) -> ObjectModel:
+def external_object(repaired, hulls, params: dict, record: dict | None = None) -> ObjectModel:
+    """The :class:`ObjectModel` of a repaired mesh and its parts, with the representation and the
+    bound of the decompose ``record`` (:func:`external_mesh`; without it, the parts)."""
+    record = record or {}
     return ObjectModel(hulls, object_mass(params, repaired.volume), float(repaired.volume), np.asarray(repaired.center_mass),
-                       repaired.vertices, repaired.faces, inertia_per_kg(repaired))
+                       repaired.vertices, repaired.faces, inertia_per_kg(repaired),
+                       representation=record.get("representation", "parts"),
+                       parts_within_bound=record.get("surface_within_bound"))
 
 
 def against_reference(ours: np.ndarray, ref: np.ndarray) -> dict:
@@ -163,7 +171,7 @@ def evaluate_external(*, grasps: str | Path, mesh: str | Path, gripper: str | Pa
     g = read_grasp_file(grasps, gripper.max_width)
     scale = mesh_scale(units, g, mesh)
     object_id = Path(mesh).stem
-    repaired, hulls = external_mesh(mesh, scale, cfg["repair"], cfg["decompose"], cfg["seed"])
+    repaired, hulls, parts_record = external_mesh(mesh, scale, cfg["repair"], cfg["decompose"], cfg["seed"])
     params = dict(cfg["evaluate"])
     if friction is not None:
         params["friction"] = friction
@@ -174,7 +182,7 @@ def evaluate_external(*, grasps: str | Path, mesh: str | Path, gripper: str | Pa
         params["mass"] = mass
     elif density is not None:
         params["mass"], params["density"] = None, density
-    obj = external_object(repaired, hulls, params)
+    obj = external_object(repaired, hulls, params, parts_record)
     n = len(g["poses"]) if limit is None else min(limit, len(g["poses"]))
     # each grasp's trials are seeded by its row in the grasp file (and the mesh's name)
     support = g["support"][:n] if "support" in g else None

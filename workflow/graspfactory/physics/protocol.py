@@ -140,8 +140,19 @@ class ObjectModel:
     #: alone, as the tests' boxes are; the union, not the sum, so overlaps count once), filled in
     #: once here, so that a trial's copy (``robust.apply``, ``dataclasses.replace``) keeps it
     inertia_per_kg: np.ndarray | None = None
+    #: what the engines that can collide a moving body's exact surface simulate: ``"parts"`` (the
+    #: convex parts) or ``"surface"`` (the repaired mesh, ``vertices`` and ``faces``: the parts'
+    #: union is out of the bound, ``decompose.out_of_bound: surface``)
+    representation: str = "parts"
+    #: whether the parts' union is within the surface bound (the decompose record's
+    #: ``surface_within_bound``; None where unknown: an object given as parts alone)
+    parts_within_bound: bool | None = None
 
     def __post_init__(self):
+        if self.representation not in ("parts", "surface"):
+            raise ValueError(f"ObjectModel.representation: {self.representation!r} (have: parts, surface)")
+        if self.representation == "surface" and (self.vertices is None or self.faces is None):
+            raise ValueError("ObjectModel: representation 'surface' needs the mesh's vertices and faces")
         if self.inertia_per_kg is None:
             from .decompose import hull_union
 
@@ -151,6 +162,16 @@ class ObjectModel:
     def density(self) -> float:
         """kg/m^3 of the convex parts (:func:`part_density`), computed once per object."""
         return part_density(self.hulls, self.mass, self.volume)
+
+    def simulated_as(self, exact_surface: bool) -> str:
+        """What an engine simulates: the exact surface where the object has it and the engine can
+        collide it (``exact_surface``), else the parts."""
+        return "surface" if self.representation == "surface" and exact_surface else "parts"
+
+    def flagged(self, exact_surface: bool) -> bool:
+        """Whether an engine's labels of this object are flagged: it simulates parts whose union is
+        out of the surface bound."""
+        return self.parts_within_bound is False and self.simulated_as(exact_surface) == "parts"
 
     @property
     def inertia(self) -> np.ndarray:

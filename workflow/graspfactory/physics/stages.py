@@ -34,7 +34,7 @@ def run_decompose(src: str, object_id: str, out: str, params: dict, config_seed:
 
     def compute():
         mesh = read_mesh(src)
-        return hull_arrays(decompose(mesh, params, seed), mesh, params, seed)
+        return hull_arrays(decompose(mesh, params, seed), mesh, params, seed, object_id)
 
     return run_stage(out=out, stage="decompose", object_id=object_id, params=params,
                      inputs={"repair": src}, compute=compute, seed=seed)
@@ -47,12 +47,25 @@ def object_model(convex_store: str, mesh_store: str | None, params: dict) -> Obj
     if "inertia_per_kg_m2" not in meta["record"]:
         raise ValueError(f"{convex_store}: a decompose store from before the part's inertia was recorded "
                          "(record.inertia_per_kg_m2); rebuild it (snakemake --forcerun decompose)")
-    model = ObjectModel(hulls, object_mass(params, volume), volume, np.asarray(meta["record"]["center_mass"]),
-                        inertia_per_kg=np.asarray(meta["record"]["inertia_per_kg_m2"]))
-    if mesh_store:
-        m = read_mesh(mesh_store)
-        model.vertices, model.faces = m.vertices, m.faces
-    return model
+    rec = meta["record"]
+    representation = rec.get("representation", "parts")
+    if representation == "surface" and not mesh_store:
+        raise ValueError(f"{convex_store}: the object is simulated on its exact surface "
+                         "(record.representation: surface), so its repaired mesh is needed")
+    m = read_mesh(mesh_store) if mesh_store else None
+    return ObjectModel(hulls, object_mass(params, volume), volume, np.asarray(rec["center_mass"]),
+                       None if m is None else m.vertices, None if m is None else m.faces,
+                       inertia_per_kg=np.asarray(rec["inertia_per_kg_m2"]), representation=representation,
+                       parts_within_bound=rec.get("surface_within_bound"))
+
+
+def representation_record(obj: ObjectModel, params: dict) -> dict:
+    """What ``evaluate.engine`` simulated of the object (``simulated_as``: ``parts`` or
+    ``surface``), whether the parts were within the surface bound, and whether the labels are
+    flagged (``flagged``: the engine simulated parts out of the bound)."""
+    exact = bool(getattr(engine(engine_name(params)), "EXACT_SURFACE", False))
+    return {"simulated_as": obj.simulated_as(exact), "parts_within_bound": obj.parts_within_bound,
+            "flagged": obj.flagged(exact)}
 
 
 def protocol_for(params: dict, gripper: Gripper) -> dict:
@@ -292,7 +305,10 @@ def run_evaluate(clusters: str, grasps: str, convex: str, mesh_store: str, gripp
         arrays["width"] = Array(widths, ("grasp",), "m")
         record = robust_summary(labels, params)
         record.update({"mass_kg": obj.mass, "friction": params["friction"], "center_mass": obj.com.tolist(),
-                       "representatives": int(len(reps)), "engine": engine_info(engine_name(params))})
+                       "representatives": int(len(reps)), "engine": engine_info(engine_name(params)),
+                       **representation_record(obj, params),
+                       "parts_surface_mm": {k: read_meta(convex)["record"].get("surface", {}).get(k)
+                                            for k in ("p99_mm", "hausdorff_mm")}})
         write_recording(recording, object_id, gripper, obj, poses, widths, [lb.outcomes[0] for lb in labels], params,
                         workers, [lb.probability for lb in labels])
         return arrays, record

@@ -584,38 +584,49 @@ properties:
       distance_samples:
         type: integer
         minimum: 100
-        default: 4000
+        default: 20000
         x-unit: "- (samples)"
-        x-source: "software: as repair.distance_samples"
-        description: Surface samples per mesh (each way) for the union's surface distance and the convex_first test.
-      max_surface_mm:
+        x-source: >
+          stated reason: a 99th percentile of 2 x 20,000 samples rests on 400 of them, so a groove that
+          a part bridges over 1% of the surface shows; measured on the default objects, 2 x 4,000 samples
+          put the largest distance up to 0.3 mm under 2 x 20,000's (bench/validation/bench_surface.py)
+        description: >
+          Surface samples on each of the mesh and the parts' union (each measured to the other) for the
+          union's surface distance and the convex_first test.
+      max_p99_mm:
         type: number
         exclusiveMinimum: 0
         default: 1.0
         x-unit: "mm"
         x-source: >
-          stated reason: the simulator grasps the union, so its distance to the mesh goes into every
-          contact, up to twice into a width; 1 mm is a fifth of the collide clearance (5 mm)
+          stated reason: the simulator grasps what it is given, so this distance goes into every contact and
+          up to twice into a width; 1 mm is a fifth of the collide clearance (5 mm) and the contact offset
         description: >
-          Bound on the union's surface distance (with max_surface_rel, whichever is smaller), recorded as
-          surface_within_bound.
-      max_surface_rel:
+          Bound on the 99th percentile of the union's distance to the surface (both ways): with
+          max_surface_mm, recorded as record.surface_within_bound.
+      max_surface_mm:
         type: number
         exclusiveMinimum: 0
-        default: 0.01
-        x-unit: "fraction of the diagonal"
-        x-source: "stated reason: the same bound for small parts (0.5 mm on a 5 cm bearing)"
-        description: The bound of max_surface_mm as a fraction of the diagonal.
-      surface_statistic:
-        enum: ["chamfer_mm", "p95_mm", "p99_mm", "hausdorff_mm"]
-        default: "chamfer_mm"
+        default: 3.0
+        x-unit: "mm"
+        x-source: >
+          stated reason: where a finger can meet phantom material (a part bridging a groove, a slot or a
+          cavity), 3 mm is under the finger's 5 mm clearance in collide; a larger one changes which
+          contacts exist, not how precise they are
+        description: Bound on the largest distance of the union to the surface (both ways).
+      out_of_bound:
+        enum: ["surface", "parts", "reject"]
+        default: "surface"
         x-unit: "-"
         x-source: >
-          stated reason: a convex decomposition bridges narrow concavities by design, so the maximum
-          distance is a few mm on the default parts whatever the settings; the mean measures the fit
+          measured (bench/validation/bench_surface.py): no CoACD setting within the 10 CPU-s budget brings
+          the default parts' grooves within the bound, and SAPIEN's SDF of the triangle mesh collides the
+          exact surface at a cost per trial within the bound
         description: >
-          Which figure of record.surface the bound applies to (record.surface_within_bound); every figure
-          is recorded.
+          What an object whose parts stay out of the bound gets. surface: engines that can collide a moving
+          body's exact surface (SAPIEN) simulate the repaired mesh (record.representation: surface); the
+          others (MuJoCo, MJX) simulate the parts and flag the labels. parts: every engine simulates the
+          parts and the labels are flagged. reject: the object is rejected with its figures.
   split:
     type: object
     additionalProperties: false
@@ -1001,6 +1012,20 @@ properties:
         x-unit: "m"
         x-source: "PhysX's default (none); no source sizes a patch for these pads (see patch_radius)"
         description: "PhysX minimum torsional patch radius: torsional friction on every contact, however shallow; 0: none."
+      sdf_spacing:
+        type: number
+        exclusiveMinimum: 0
+        default: 0.001
+        x-unit: "m"
+        x-source: >
+          stated estimate, with the cost measured: PhysX samples the signed distance on a grid of this
+          spacing and interpolates it trilinearly, which is exact on a flat face and rounds a sharp edge by
+          up to about half a cell (0.5 mm here, within the 1 mm bound on the parts); cooking costs 0.1-1.6
+          CPU-s per object and process at 1 mm on the default objects, 4 times that at 0.5 mm
+          (SAPIEN 3.0.3; SAPIEN's default is 10 mm)
+        description: >
+          SAPIEN: the grid spacing of the signed distance field of an object simulated on its exact surface
+          (decompose record.representation: surface).
       contact_offset:
         type: number
         exclusiveMinimum: 0

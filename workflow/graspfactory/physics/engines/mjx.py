@@ -113,6 +113,11 @@ from ..protocol import BatchRun, Check, ObjectModel, Outcome
 from . import EngineModelError
 from .mujoco import _poses, object_frame, settings, setup
 
+#: MJX's JAX implementation has no SDF collision (put_model: "(mjGEOM_BOX, mjGEOM_SDF) collisions not
+#: implemented"), so, as MuJoCo, it simulates every object's convex parts and flags the labels of an
+#: object whose parts are out of the surface bound
+EXACT_SURFACE = False
+
 #: the last simulate_batch call's times (s): compile_s (compiling, 0 when cached), run_s (the
 #: rest: setup, stepping and the protocol), n (worlds), steps (the steps run per world)
 last_timing: dict = {}

@@ -55,6 +55,12 @@ from ..protocol import (BatchRun, Check, ObjectModel, Outcome, finger_force_limi
 from ..robust import NOMINAL, apply
 from . import EngineModelError
 
+#: this engine simulates the convex parts of every object: MuJoCo 4.1 collides a moving mesh as its
+#: convex hull, and its native mesh SDF geoms cost about 50 times a convex mesh's step (measured: 2 ms
+#: against 0.04 ms, a torus on a box), so an object whose parts are out of the surface bound is
+#: simulated on its parts and its labels are flagged (``stages.representation_record``)
+EXACT_SURFACE = False
+
 #: evaluate.mujoco's settings where the params hold none (sources in the config schema, which
 #: gives the same defaults)
 DEFAULTS = {"dt": 1 / 240, "iterations": 50, "ls_iterations": 20, "cone": "elliptic", "impratio": 10.0,

@@ -138,16 +138,61 @@ def _torsional_patch(shape, params: dict) -> None:
         shape.set_min_patch_radius(r_min)
 
 
+#: this engine collides a moving body's exact surface (an object whose parts are out of the surface
+#: bound is simulated on its repaired mesh: ``ObjectModel.representation``)
+EXACT_SURFACE = True
+#: PhysX's SDF: cells per subgrid (SAPIEN 3's default, 6)
+SDF_SUBGRID = 6
+
+
+def sdf_mesh_file(vertices: np.ndarray, faces: np.ndarray, spacing: float) -> str:
+    """The repaired mesh as an OBJ file whose name is its content's digest and the SDF spacing, in
+    a folder of the system's temporary directory. SAPIEN cooks a triangle mesh's SDF once per file
+    name and process (cooking the wheel at 1 mm took 1.5 CPU-s, stepping a trial 0.3), and from
+    arrays every time: so every trial of an object in one process shares one cooking. The
+    vertices are written to float32 precision, all PhysX keeps."""
+    import hashlib
+    import os
+    import tempfile
+    from pathlib import Path
+
+    v = np.ascontiguousarray(vertices, dtype=np.float32)
+    f = np.ascontiguousarray(faces, dtype=np.int64)
+    key = hashlib.sha256(v.tobytes() + f.tobytes() + np.float64(spacing).tobytes()).hexdigest()[:24]
+    folder = Path(tempfile.gettempdir()) / "graspfactory-sdf"
+    path = folder / f"{key}.obj"
+    if not path.exists():
+        folder.mkdir(parents=True, exist_ok=True)
+        lines = [f"v {x!r} {y!r} {z!r}" for x, y, z in v.astype(np.float64).tolist()]
+        lines += [f"f {a + 1} {b + 1} {c + 1}" for a, b, c in f.tolist()]
+        tmp = folder / f"{key}.{os.getpid()}.tmp"
+        tmp.write_text("\n".join(lines) + "\n")
+        os.replace(tmp, path)  # atomic: a process beside this one reads a whole file or none
+    return str(path)
+
+
+def object_shapes(obj: ObjectModel, mat: px.PhysxMaterial, params: dict) -> list:
+    """The object's collision shapes: its convex parts, or (``representation`` ``surface``) its
+    repaired mesh as one triangle mesh with PhysX's signed distance field, which collides a
+    moving non-convex body on the CPU against boxes and convex shapes, the hand's (not against
+    another triangle mesh or a plane: PhysX issue #97; no scene here has either)."""
+    if obj.simulated_as(EXACT_SURFACE) == "surface":
+        px.set_sdf_config(spacing=float(params["sdf_spacing"]), subgrid_size=SDF_SUBGRID,
+                          num_threads_for_construction=1)
+        return [px.PhysxCollisionShapeTriangleMesh(sdf_mesh_file(obj.vertices, obj.faces, params["sdf_spacing"]),
+                                                   np.ones(3, dtype=np.float32), mat, sdf=True)]
+    return [px.PhysxCollisionShapeConvexMesh(np.ascontiguousarray(verts, dtype=np.float32),
+                                             np.ones(3, dtype=np.float32), mat) for verts in obj.hulls]
+
+
 def add_object(scene: sapien.Scene, obj: ObjectModel, world_from_object: np.ndarray, params: dict) -> px.PhysxRigidDynamicComponent:
-    """The object: one dynamic body of convex parts (its contacts) whose mass, centre of mass and
-    inertia are the part's (``obj``: the repaired mesh's), set on the body, not derived by PhysX
+    """The object: one dynamic body (its shapes: :func:`object_shapes`) whose mass, centre of mass
+    and inertia are the part's (``obj``: the repaired mesh's), set on the body, not derived by PhysX
     from the parts, which overlap (PhysX sums each shape's mass properties at its density, so an
     overlap counts twice: the centre of mass moves towards it)."""
     mat = px.PhysxMaterial(params["friction"], params["friction"], 0.0)
     body = px.PhysxRigidDynamicComponent()
-    for verts in obj.hulls:
-        shape = px.PhysxCollisionShapeConvexMesh(np.ascontiguousarray(verts, dtype=np.float32),
-                                                 np.ones(3, dtype=np.float32), mat)
+    for shape in object_shapes(obj, mat, params):
         shape.set_density(obj.density)  # overridden below; PhysX needs a positive one to add the body
         _torsional_patch(shape, params)
         body.attach(shape)

@@ -1,0 +1,72 @@
+"""The simulated part is the part: an object whose convex parts are out of the surface bound is
+simulated on its repaired mesh (SAPIEN: PhysX's signed distance field of the triangle mesh), which
+keeps a bore open where the parts' union fills it; MuJoCo and MJX simulate the parts and flag the
+labels."""
+
+import numpy as np
+import pytest
+
+from conftest import annulus, face_grasp
+from graspfactory.physics.protocol import ObjectModel, inertia_per_kg
+from graspfactory.physics.stages import evaluate_grasps, representation_record
+
+
+@pytest.fixture(scope="module")
+def params():
+    from graspfactory.config import load_config
+
+    return load_config()["evaluate"]
+
+
+def ring(representation: str) -> ObjectModel:
+    """A ring (bore 100 mm, wall 10 mm, 20 mm high) whose one convex part is the full disc: 50 mm of
+    phantom material in the bore, far out of the bound."""
+    m = annulus(0.05, 0.06, 0.02, sections=48)
+    return ObjectModel([m.convex_hull.vertices], 0.1, float(m.volume), np.asarray(m.center_mass), m.vertices, m.faces,
+                       inertia_per_kg(m), representation=representation, parts_within_bound=False)
+
+
+def test_the_exact_surface_keeps_a_bore_open_that_the_parts_fill(panda, params):
+    """Fingers closing inside the bore: on the parts they start inside the phantom disc (a
+    collision); on the exact surface they close on nothing. Across the wall (one finger in the
+    bore): on the parts a collision again, on the exact surface the wall is held."""
+    in_bore = face_grasp(panda, 0.02)  # pads 15 mm from the axis, the fingers within 42 mm: in the bore
+    on_wall = face_grasp(panda, 0.01, offset=(0.055, 0.0, 0.0))
+    poses, widths = np.stack([in_bore, on_wall]), np.array([0.02, 0.01])
+    parts = evaluate_grasps(ring("parts"), panda, poses, widths, params)
+    surface = evaluate_grasps(ring("surface"), panda, poses, widths, params)
+    assert parts[0].failure == "initial_collision", parts[0]
+    assert surface[0].failure == "no_contact", surface[0]
+    assert parts[1].failure == "initial_collision" and surface[1].success, (parts[1], surface[1])
+    # flat pads on a curved wall: the outer face touches at x = 60 mm, the bore's at the pad's edges
+    # (half its width off the closing axis), so the wall measures more than its 10 mm there
+    h = 0.5 * panda.spec["pad"]["width"]
+    assert surface[1].closed_width == pytest.approx(0.06 - np.sqrt(0.05**2 - h**2), abs=1e-3)
+
+
+def test_what_each_engine_simulates_and_flags(params):
+    obj = ring("surface")
+    assert representation_record(obj, dict(params, engine="sapien")) == {
+        "simulated_as": "surface", "parts_within_bound": False, "flagged": False}
+    for name in ("mujoco", "mjx"):
+        assert representation_record(obj, dict(params, engine=name)) == {
+            "simulated_as": "parts", "parts_within_bound": False, "flagged": True}
+    assert representation_record(ring("parts"), dict(params, engine="sapien"))["flagged"]
+
+
+def test_a_surface_model_needs_its_mesh():
+    m = annulus(0.02, 0.03, 0.02)
+    with pytest.raises(ValueError, match="needs the mesh"):
+        ObjectModel([m.convex_hull.vertices], 0.1, float(m.volume), np.zeros(3), representation="surface")
+
+
+def test_the_sdf_is_cooked_from_one_file_per_mesh_and_spacing(tmp_path):
+    from graspfactory.physics.engines.sapien import sdf_mesh_file
+
+    m = annulus(0.02, 0.03, 0.02)
+    a, b = sdf_mesh_file(m.vertices, m.faces, 0.001), sdf_mesh_file(m.vertices, m.faces, 0.001)
+    assert a == b and a != sdf_mesh_file(m.vertices, m.faces, 0.002)
+    rows = [ln.split() for ln in open(a).read().splitlines()]
+    v = np.array([[float(x) for x in r[1:]] for r in rows if r[0] == "v"])
+    f = np.array([[int(x) - 1 for x in r[1:]] for r in rows if r[0] == "f"])
+    assert np.array_equal(v, m.vertices.astype(np.float32).astype(np.float64)) and np.array_equal(f, m.faces)
