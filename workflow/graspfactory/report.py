@@ -1,4 +1,8 @@
-"""The run's summary: one row per (object, gripper) with its status and, if rejected, why."""
+"""The run's summary: one row per (object, gripper) with its status and, if rejected, why; and,
+for an evaluated one, what the engine simulated (the repaired mesh's exact ``surface`` or its convex
+``parts``), how far the parts' union lies from the surface (99th percentile and largest, mm), and
+whether its labels are flagged (simulated on parts out of the bound: ``decompose.max_p99_mm``,
+``max_surface_mm``)."""
 
 from __future__ import annotations
 
@@ -8,7 +12,12 @@ from pathlib import Path
 
 from .store import partial_path, read_meta
 
-COLUMNS = ("object_id", "gripper", "stage", "status", "rejected_by", "reason")
+COLUMNS = ("object_id", "gripper", "stage", "status", "rejected_by", "reason", "simulated_as", "parts_p99_mm",
+           "parts_max_mm", "flagged")
+
+
+def _mm(x) -> str:
+    return "" if x is None else f"{float(x):.2f}"
 
 
 def write_report(stores: list[str | os.PathLike], out: str | os.PathLike) -> list[dict]:
@@ -20,6 +29,11 @@ def write_report(stores: list[str | os.PathLike], out: str | os.PathLike) -> lis
                      "stage": meta["stage"], "status": meta["status"],
                      "rejected_by": meta.get("rejected_by") or "",
                      "reason": (meta.get("reason") or "").replace("\t", " ").replace("\n", " ")})
+        rec = (meta.get("record") or {}) if meta["status"] == "ok" else {}
+        dist = rec.get("parts_surface_mm") or {}
+        rows[-1].update({"simulated_as": rec.get("simulated_as", ""), "parts_p99_mm": _mm(dist.get("p99_mm")),
+                         "parts_max_mm": _mm(dist.get("hausdorff_mm")),
+                         "flagged": {True: "yes", False: "no"}.get(rec.get("flagged"), "")})
     rows.sort(key=lambda r: (r["object_id"], r["gripper"]))
     Path(out).parent.mkdir(parents=True, exist_ok=True)
     tmp = partial_path(out)

@@ -25,6 +25,7 @@ from __future__ import annotations
 import coacd
 import manifold3d
 import numpy as np
+import point_cloud_utils as pcu
 import trimesh
 from scipy.spatial import ConvexHull
 
@@ -47,30 +48,46 @@ def hull_union(hulls: list[np.ndarray]) -> trimesh.Trimesh:
                            np.asarray(m.tri_verts, dtype=np.int64), process=False)
 
 
-def _both_ways(a: trimesh.Trimesh, b: trimesh.Trimesh, n: int, rng: np.random.Generator) -> np.ndarray:
-    """m: the distances of ``n`` area-weighted samples on ``a`` to ``b``'s surface and of ``n`` on
-    ``b`` to ``a``'s (missing material and phantom material alike)."""
-    pa, _ = trimesh.sample.sample_surface(a, n, seed=rng)
-    pb, _ = trimesh.sample.sample_surface(b, n, seed=rng)
-    return np.concatenate([point_to_mesh(pa, b), point_to_mesh(pb, a)])
+def _both_ways(mesh: trimesh.Trimesh, parts: trimesh.Trimesh, n: int, rng: np.random.Generator) -> tuple[np.ndarray, int]:
+    """m: the distances of ``n`` area-weighted samples on ``mesh`` to ``parts``' surface (where the
+    parts lack material, or add it over the surface) and of ``n`` samples on ``parts`` to the mesh's
+    surface, those that lie outside the mesh (phantom material), and how many samples on ``parts``
+    lay inside the mesh and were left out: the faces where two parts abut without overlapping (a
+    cut's two sides, a gap of micrometres, up to centimetres from the surface inside the material)
+    belong to the union's boundary but no finger can reach them.
+
+    Inside or outside: the side of the closest face's plane (exact away from edges; at an edge or
+    a corner the point is within the distance to it anyway)."""
+    pa, _ = trimesh.sample.sample_surface(mesh, n, seed=rng)
+    pb, _ = trimesh.sample.sample_surface(parts, n, seed=rng)
+    d, fid, bc = pcu.closest_points_on_mesh(np.ascontiguousarray(pb, dtype=np.float64),
+                                            np.ascontiguousarray(mesh.vertices, dtype=np.float64),
+                                            np.ascontiguousarray(mesh.faces, dtype=np.int32))
+    fid, bc = np.asarray(fid).reshape(-1), np.asarray(bc).reshape(-1, 3)
+    closest = np.einsum("ij,ijk->ik", bc, np.asarray(mesh.vertices)[np.asarray(mesh.faces)[fid]])
+    outside = np.einsum("ij,ij->i", pb - closest, np.asarray(mesh.face_normals)[fid]) > 0
+    d = np.asarray(d, dtype=np.float64).reshape(-1)
+    return np.concatenate([point_to_mesh(pa, parts), d[outside]]), int((~outside).sum())
 
 
-def _figures(d: np.ndarray, mesh: trimesh.Trimesh) -> dict:
-    return {"samples": int(len(d)), "chamfer_mm": 1000.0 * float(d.mean()),
+def _figures(d: np.ndarray, inside: int, mesh: trimesh.Trimesh) -> dict:
+    return {"samples": int(len(d)), "parts_samples_inside": inside, "chamfer_mm": 1000.0 * float(d.mean()),
             "p95_mm": 1000.0 * float(np.percentile(d, 95)), "p99_mm": 1000.0 * float(np.percentile(d, 99)),
             "hausdorff_mm": 1000.0 * float(d.max()), "hausdorff_rel": float(d.max()) / float(np.linalg.norm(mesh.extents))}
 
 
 def union_distance(mesh: trimesh.Trimesh, hulls: list[np.ndarray], n: int, rng: np.random.Generator) -> dict:
     """How far the surface of the parts' union lies from the mesh's: ``n`` samples on each
-    surface, measured to the other (``samples`` = 2n in all).
+    surface, measured to the other, the union's own only where they lie outside the mesh
+    (``samples``: those counted, ``parts_samples_inside``: the union's left out; see
+    :func:`_both_ways`).
 
     Returns ``chamfer_mm`` (mean), ``p95_mm``, ``p99_mm`` (percentiles of all samples' distances),
     ``hausdorff_mm`` (their largest) and ``hausdorff_rel`` (of the mesh's bounding-box diagonal),
     and the union's volume.
     """
     union = hull_union(hulls)
-    return {**_figures(_both_ways(mesh, union, n, rng), mesh), "union_volume_m3": float(union.volume)}
+    return {**_figures(*_both_ways(mesh, union, n, rng), mesh), "union_volume_m3": float(union.volume)}
 
 
 def surface_bound(params: dict) -> dict:
@@ -90,7 +107,7 @@ def convex_enough(mesh: trimesh.Trimesh, params: dict, rng: np.random.Generator)
     hull = mesh.convex_hull
     if len(hull.vertices) > PHYSX_HULL_VERTICES:
         return None  # PhysX would cook it down to its limit, so it would no longer be this hull
-    if within_bound(_figures(_both_ways(mesh, hull, params["distance_samples"], rng), mesh), params):
+    if within_bound(_figures(*_both_ways(mesh, hull, params["distance_samples"], rng), mesh), params):
         return np.asarray(hull.vertices, dtype=np.float64)
     return None
 
