@@ -84,14 +84,15 @@ from graspfactory.grippers import load_gripper  # noqa: E402
 from graspfactory.mesh.decimate import quadric_decimate  # noqa: E402
 from graspfactory.physics.external import external_mesh, external_object  # noqa: E402
 from graspfactory.physics.robust import trials_for  # noqa: E402
-from graspfactory.physics.stages import SUPPORT_MODES, evaluate_robust, support_starts  # noqa: E402
+from graspfactory.physics.stages import SUPPORT_MODES, evaluate_robust, representation_record, support_starts  # noqa: E402
 
 REPO = Path(__file__).resolve().parents[2]
 DEFAULT = REPO.parent / "shared" / "validation" / "graspa"
 PANDA = REPO / "data" / "grippers" / "franka_panda"
 #: the code that makes an object's repaired mesh and convex parts (in the cache key)
 CODE = sorted((REPO / "workflow" / "graspfactory" / "mesh").glob("*.py")) + [
-    REPO / "workflow" / "graspfactory" / "physics" / "decompose.py", REPO / "workflow" / "graspfactory" / "objects.py"]
+    REPO / "workflow" / "graspfactory" / "physics" / "decompose.py", REPO / "workflow" / "graspfactory" / "objects.py",
+    REPO / "workflow" / "graspfactory" / "physics" / "external.py"]
 #: what --smoke changes (explicit options still win): a box-like object, the first two grasps of
 #: each of its two planners (the robot lifted three of the four), its scan coarsened to 2,000
 #: faces, simulated in this process (the labels do not depend on --threads)
@@ -129,7 +130,7 @@ def coarse_copy(path: Path, faces: int, folder: Path, aggression: float) -> Path
 
 
 def prepared_object(path: Path, cfg: dict, cache: Path | None):
-    """(repaired mesh, convex parts) through ``external_mesh``, cached on disk."""
+    """(repaired mesh, convex parts, decompose record) through ``external_mesh``, cached on disk."""
     # the code that makes the object is in the key too: it changes more often than the version
     code = [hashlib.sha256(p.read_bytes()).hexdigest() for p in CODE]
     key = hashlib.sha256(path.read_bytes()).hexdigest()[:16] + hashlib.sha256(json.dumps(
@@ -259,10 +260,10 @@ def main(argv: list[str] | None = None):
         if args.coarsen:
             path = coarse_copy(path, args.coarsen, work / f"{args.name}_coarse_{args.coarsen}",
                                cfg["decimate"]["aggression"])
-        repaired, hulls = prepared_object(path, cfg, cache)
+        repaired, hulls, parts_record = prepared_object(path, cfg, cache)
         t_prep = time.perf_counter() - t
         params = dict(cfg["evaluate"], mass=YCB_MASS_KG[name])
-        obj = external_object(repaired, hulls, params)
+        obj = external_object(repaired, hulls, params, parts_record)
         poses = g.object_from_gripper[sel]
         widths = np.full(len(sel), width)
         # the table each object stood on, in its frame, through its lowest (repaired) vertex
@@ -295,6 +296,8 @@ def main(argv: list[str] | None = None):
         d["fits"][sel] = fits_between_open_pads(np.asarray(repaired.vertices), poses, panda)
         d["overlap_mm"][sel], d["overlap_part"][sel] = overlap_mm(repaired, poses, panda, width)
         objects[name] = {"grasps": int(len(sel)), "mass_kg": YCB_MASS_KG[name], "hulls": len(hulls),
+                         "simulated_as": representation_record(obj, params)["simulated_as"],
+                         "parts_p99_mm": parts_record.get("surface", {}).get("p99_mm"),
                          "watertight": bool(repaired.is_watertight), "volume_m3": float(repaired.volume),
                          "real_rate": float(g.grasped[sel].mean()), "our_rate": float(d["success"][sel].mean()),
                          "our_mean_p": float(d["p"][sel].mean()), "our_nominal_rate": float(d["nominal_success"][sel].mean()),

@@ -15,7 +15,9 @@ seeded by its name as ``evaluate-grasps`` seeds it):
   sampler and collide on the repaired mesh, a seeded choice) simulated at the nominal settings on
   that representation, CPU seconds per trial with the SDF already cooked (its cooking is timed on
   its own, once per object and process), against the kingpin bolt's on its two convex parts (the
-  issue's reference) and on its surface.
+  issue's reference); and the same grasps on the other representation, how many labels (success
+  or not) it changes: where the parts are out of the bound, what their error changes; within it,
+  an invariance the exact surface must keep.
 
     python bench/validation/bench_surface.py [--sets default ycb abc acronym thingi10k]
         [--grasps 6] [--validation DIR] [--objects ID ...]
@@ -137,9 +139,14 @@ def measure_one(group, oid, path, scale, cfg, gripper, k) -> dict:
     if len(poses):
         row["trial_cpu_s"], fails = cost_per_trial(obj, gripper, poses, widths, params)
         row["failures"] = {f: fails.count(f) for f in sorted(set(fails))}
-        if oid == REFERENCE:
-            parts = external_object(repaired, hulls, params)  # the two convex parts, as before this bench
-            row["trial_cpu_s_parts"], _ = cost_per_trial(parts, gripper, poses, widths, params)
+        # the same grasps on the other representation: the labels the parts' error changes (out of
+        # bound), or an invariance the exact surface must keep (within it)
+        other = external_object(repaired, hulls, params, dict(rec, representation="surface"
+                                                              if rec["representation"] == "parts" else "parts"))
+        t_other, fails_other = cost_per_trial(other, gripper, poses, widths, params)
+        row["other_failures"] = {f: fails_other.count(f) for f in sorted(set(fails_other))}
+        row["labels_same_as_other"] = int(sum((a == "none") == (b == "none") for a, b in zip(fails, fails_other)))
+        row["trial_cpu_s_parts" if rec["representation"] == "surface" else "trial_cpu_s_surface"] = t_other
     return row
 
 
@@ -173,12 +180,15 @@ def main(argv: list[str] | None = None):
             if r["status"] == "ok" else r["reason"][:60]) + f"  ({time.perf_counter() - t:.0f} s)", file=sys.stderr, flush=True)
     ok = [r for r in rows if r["status"] == "ok"]
     ref = next((r for r in ok if r["object"] == REFERENCE), None)
+    def on(r, representation):  # a row's cost per trial on one representation
+        return r.get("trial_cpu_s") if r["representation"] == representation else r.get(f"trial_cpu_s_{representation}")
+
     for r in ok:
         if ref is not None and r.get("trial_cpu_s") is not None:
-            r["trial_cost_vs_reference_parts"] = r["trial_cpu_s"] / ref["trial_cpu_s_parts"]
-            r["trial_cost_vs_reference"] = r["trial_cpu_s"] / ref["trial_cpu_s"]
+            r["trial_cost_vs_reference_parts"] = r["trial_cpu_s"] / on(ref, "parts")
     cols = ["set", "object", "faces", "parts", "decompose_cpu_s", "volume_ratio", "p99_mm", "max_mm", "within_bound",
-            "representation", "sdf_cook_cpu_s", "grasps", "trial_cpu_s", "trial_cost_vs_reference_parts"]
+            "representation", "sdf_cook_cpu_s", "grasps", "trial_cpu_s", "trial_cost_vs_reference_parts",
+            "labels_same_as_other"]
     print(table(ok, cols))
     for r in rows:
         if r["status"] != "ok":
@@ -202,14 +212,18 @@ def main(argv: list[str] | None = None):
             "p99_mm_max": max(r["p99_mm"] for r in sel), "max_mm_max": max(r["max_mm"] for r in sel),
             "trial_cost_vs_reference_parts_max": max((r["trial_cost_vs_reference_parts"] for r in costs), default=None),
             "slowest_trial": max(costs, key=lambda r: r["trial_cpu_s"])["object"] if costs else None,
+            "grasps": sum(r.get("grasps", 0) for r in sel),
+            "labels_same_as_other": sum(r.get("labels_same_as_other", 0) for r in sel),
+            "grasps_within_bound": sum(r.get("grasps", 0) for r in sel if r["within_bound"]),
+            "labels_same_within_bound": sum(r.get("labels_same_as_other", 0) for r in sel if r["within_bound"]),
         }
     print(table([{"group": k, **v} for k, v in summary.items()],
                 ["group", "meshes", "accepted", "within_bound", "surface", "decompose_cpu_s_median", "decompose_cpu_s_max",
                  "decompose_over_10_cpu_s", "volume_ratio_max", "p99_mm_max", "max_mm_max",
-                 "trial_cost_vs_reference_parts_max", "slowest_trial"]))
+                 "trial_cost_vs_reference_parts_max", "slowest_trial", "grasps", "labels_same_as_other"]))
     p = cfg["decompose"]
-    reference = None if ref is None else {"object": REFERENCE, "trial_cpu_s_parts": ref.get("trial_cpu_s_parts"),
-                                          "trial_cpu_s_surface": ref.get("trial_cpu_s")}
+    reference = None if ref is None else {"object": REFERENCE, "trial_cpu_s_parts": on(ref, "parts"),
+                                          "trial_cpu_s_surface": on(ref, "surface")}
     path = write_json("surface", {"rows": rows, "summary": summary, "reference": reference,
                                   "bound": {"p99_mm": p["max_p99_mm"], "max_mm": p["max_surface_mm"],
                                             "samples_each_way": p["distance_samples"]},

@@ -141,3 +141,28 @@ def test_graspa(tmp_path):
     assert set(d["per_planner"]) == {"panda-dexnet", "panda-gpd"}
     assert d["table"]["mode"] == "stop" and d["table"]["of"] == 4 and d["table"]["trials"] == 4 * d["evaluate_settings"]["robust"]["trials"]
     assert d["collide_all"]["of"] == 4 and d["timing"]["gelatin_box"]["simulate_s"] > 0
+
+
+@pytest.mark.validation
+def test_surface(tmp_path):
+    """The kingpin bolt and nut (their parts within the bound) and a clean Thingi10K box: each row
+    its parts' distance to the surface on 2 x 20,000 samples, the representation that follows from
+    the bound, and the cost per trial against the bolt's."""
+    root = require_validation("thingi10k-defects")
+    d = run_bench("validation/bench_surface.py", ["--validation", str(root.parent)], tmp_path)
+    rows = {r["object"]: r for r in d["rows"]}
+    assert list(rows) == ["kingpin_bolt", "kingpin_nut", "37620"]
+    bound = d["bound"]
+    for r in rows.values():
+        assert r["status"] == "ok" and r["parts"] >= 1 and r["decompose_cpu_s"] > 0
+        assert r["samples"] >= bound["samples_each_way"] and 0 <= r["p99_mm"] <= r["max_mm"]
+        assert r["within_bound"] == (r["p99_mm"] <= bound["p99_mm"] and r["max_mm"] <= bound["max_mm"])
+        assert r["representation"] == ("parts" if r["within_bound"] else "surface")
+        assert (r["sdf_cook_cpu_s"] is None) == (r["representation"] == "parts")
+        assert r["grasps"] == 2 and r["trial_cpu_s"] > 0 and r["trial_cost_vs_reference_parts"] > 0
+        assert 0 <= r["labels_same_as_other"] <= 2 and sum(r["other_failures"].values()) == 2
+    assert rows["37620"]["max_mm"] < 0.01  # a box is its own hull
+    assert d["reference"]["object"] == "kingpin_bolt"
+    assert d["reference"]["trial_cpu_s_parts"] > 0 and d["reference"]["trial_cpu_s_surface"] > 0
+    s = d["summary"]["all"]
+    assert s["meshes"] == s["accepted"] == 3 and s["within_bound"] + s["flagged_if_parts"] == 3

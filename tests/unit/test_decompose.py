@@ -32,7 +32,9 @@ def test_a_concave_part_is_split_and_its_union_recorded_against_the_bound(params
     assert len(hulls) > 3
     _, rec = hull_arrays(hulls, ring, params, 3)
     s = rec["surface"]
-    assert rec["parts"] == len(hulls) and s["samples"] == 2 * params["distance_samples"]
+    # the union's samples inside the ring (where parts abut) are left out, the ring's all counted
+    assert rec["parts"] == len(hulls) and s["samples"] + s["parts_samples_inside"] == 2 * params["distance_samples"]
+    assert s["samples"] >= params["distance_samples"]
     assert rec["surface_bound_mm"] == surface_bound(params) == {"p99_mm": params["max_p99_mm"],
                                                                  "hausdorff_mm": params["max_surface_mm"]}
     assert rec["surface_within_bound"] == (s["p99_mm"] <= params["max_p99_mm"]
@@ -60,6 +62,15 @@ def test_parts_out_of_the_bound_are_never_passed_on_silently(params, policy):
     _, rec = hull_arrays([ring.convex_hull.vertices], ring, p, 3, "ring")
     assert not rec["surface_within_bound"] and rec["surface"]["hausdorff_mm"] > 10
     assert rec["representation"] == policy
+
+
+def test_where_parts_abut_inside_the_material_no_finger_reaches():
+    """Two halves of a box, cut and 1 micrometre apart: their union keeps the cut's two faces,
+    up to 20 mm inside the box. They are left out of the distance, which is the box's own (0)."""
+    halves = [trimesh.creation.box((0.02, 0.04, 0.04)).vertices + [dx, 0.0, 0.0] for dx in (-0.0100005, 0.0100005)]
+    box = trimesh.creation.box((0.040001, 0.04, 0.04))
+    d = union_distance(box, halves, 4000, np.random.default_rng(0))
+    assert d["hausdorff_mm"] < 0.01 and d["parts_samples_inside"] > 100
 
 
 def test_union_distance_measures_what_it_names():
