@@ -189,6 +189,25 @@ def merge_hulls(hulls: list[np.ndarray], max_parts: int, max_added: float,
     return [parts[x][0] for x in sorted(alive)]
 
 
+#: fast-simplification's default aggressiveness, for CoACD's input (:func:`coacd_input`)
+COACD_INPUT_AGGRESSION = 7.0
+
+
+def coacd_input(mesh: trimesh.Trimesh, params: dict) -> trimesh.Trimesh:
+    """The mesh CoACD cuts: the mesh itself, or, above ``max_faces`` faces, a quadric-decimated
+    copy of that many faces where it stays a closed manifold (CoACD's time grows with the faces:
+    measured on GRASPA's banana scan, 65,536 faces 9.5 CPU-s, 20,000 faces 2.6, parts as close to
+    the surface). The parts are judged against the mesh itself either way."""
+    from ..mesh.decimate import quadric_decimate
+    from ..mesh.metrics import is_closed_manifold
+
+    n = len(mesh.faces)
+    if params["max_faces"] <= 0 or n <= params["max_faces"]:
+        return mesh
+    small = quadric_decimate(mesh, 1.0 - params["max_faces"] / n, COACD_INPUT_AGGRESSION)
+    return small if is_closed_manifold(small) else mesh
+
+
 def decompose(mesh: trimesh.Trimesh, params: dict, seed: int) -> list[np.ndarray]:
     """Convex parts (vertex arrays, object frame) of a watertight mesh."""
     rng = np.random.default_rng(np.random.SeedSequence([int(seed), 1]))
@@ -198,8 +217,9 @@ def decompose(mesh: trimesh.Trimesh, params: dict, seed: int) -> list[np.ndarray
             return [hull]
     coacd.set_log_level("error")
     cap = hull_vertex_cap(params)
+    cut = coacd_input(mesh, params)
     parts = coacd.run_coacd(
-        coacd.Mesh(np.asarray(mesh.vertices, dtype=np.float64), np.asarray(mesh.faces, dtype=np.int64)),
+        coacd.Mesh(np.asarray(cut.vertices, dtype=np.float64), np.asarray(cut.faces, dtype=np.int64)),
         threshold=params["threshold"],
         max_convex_hull=params["max_convex_hull"] if params["merge"] == "coacd" else -1,
         preprocess_mode=params["preprocess_mode"], preprocess_resolution=params["preprocess_resolution"],

@@ -571,6 +571,18 @@ properties:
         x-unit: "- (levels)"
         x-source: "measured: as resolution. A shallower search cuts less well and leaves more parts to merge, which the volume merge does cheaply"
         description: CoACD tree-search depth (CoACD's default 3).
+      max_faces:
+        type: integer
+        minimum: 0
+        default: 20000
+        x-unit: "- (faces)"
+        x-source: >
+          measured (bench/validation/bench_surface.py's meshes): CoACD's time grows with the faces it cuts;
+          GRASPA's banana scan (65,536 faces) took 9.5 CPU-s whole and 2.6 at 20,000 faces, its parts' 99th
+          percentile distance 2.29 and 2.24 mm, against the 10 CPU-s budget per object
+        description: >
+          CoACD cuts a quadric-decimated copy of a mesh of more faces than this (where the copy stays a closed
+          manifold); the parts are still judged against the mesh itself. 0: always the mesh itself.
       max_ch_vertex:
         type: integer
         minimum: 8
