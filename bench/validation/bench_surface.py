@@ -48,7 +48,7 @@ from graspfactory.grasps.collide import collide  # noqa: E402
 from graspfactory.grasps.sample import MESH_NAMES, sample_grasps  # noqa: E402
 from graspfactory.mesh.repair import repair  # noqa: E402
 from graspfactory.objects import load_mesh_file, read_manifest  # noqa: E402
-from graspfactory.physics.decompose import decompose, hull_arrays  # noqa: E402
+from graspfactory.physics.decompose import decompose, hull_arrays, read_surface  # noqa: E402
 from graspfactory.physics.external import external_object  # noqa: E402
 from graspfactory.physics.stages import evaluate_grasps  # noqa: E402
 
@@ -116,13 +116,15 @@ def measure_one(group, oid, path, scale, cfg, gripper, k) -> dict:
     hulls = decompose(repaired, p, dseed)
     row["decompose_cpu_s"] = time.process_time() - t
     t = time.process_time()
-    _, rec = hull_arrays(hulls, repaired, p, dseed, oid)
+    arrays, rec = hull_arrays(hulls, repaired, p, dseed, oid)
+    rec = dict(rec, surface_mesh=read_surface(arrays))
     s = rec["surface"]
     row.update({"status": "ok", "faces": len(repaired.faces), "diag_mm": 1000 * float(np.linalg.norm(repaired.extents)),
                 "parts": len(hulls), "volume_ratio": rec["hull_volume_ratio"], "samples": s["samples"],
                 "measure_cpu_s": time.process_time() - t, "chamfer_mm": s["chamfer_mm"], "p99_mm": s["p99_mm"],
                 "max_mm": s["hausdorff_mm"], "within_bound": rec["surface_within_bound"],
-                "representation": rec["representation"]})
+                "representation": rec["representation"],
+                "simulated_faces": rec.get("simulated_surface", {}).get("faces")})
     params = cfg["evaluate"]
     obj = external_object(repaired, hulls, params, rec)
     row["sdf_cook_cpu_s"] = None
@@ -187,7 +189,7 @@ def main(argv: list[str] | None = None):
         if ref is not None and r.get("trial_cpu_s") is not None:
             r["trial_cost_vs_reference_parts"] = r["trial_cpu_s"] / on(ref, "parts")
     cols = ["set", "object", "faces", "parts", "decompose_cpu_s", "volume_ratio", "p99_mm", "max_mm", "within_bound",
-            "representation", "sdf_cook_cpu_s", "grasps", "trial_cpu_s", "trial_cost_vs_reference_parts",
+            "representation", "simulated_faces", "sdf_cook_cpu_s", "grasps", "trial_cpu_s", "trial_cost_vs_reference_parts",
             "labels_same_as_other"]
     print(table(ok, cols))
     for r in rows:

@@ -141,3 +141,14 @@ def test_forced_merges_stop_at_the_added_volume_bound():
     hulls = _sphere_sectors()
     assert len(merge_hulls(hulls, 1, 0.0, 10**6, np.inf)) == 1
     assert len(merge_hulls(hulls, 1, 0.0, 10**6, 0.0)) == len(hulls)  # every merge adds volume: none forced
+
+
+def test_a_flat_part_is_left_out():
+    """CoACD returned a part of coplanar points on the ABC part (qhull then failed the merge): such
+    a part has no volume and is dropped."""
+    from graspfactory.physics.decompose import solid
+
+    cube = trimesh.creation.box((0.01, 0.01, 0.01)).vertices
+    flat = np.c_[np.zeros(5), np.random.default_rng(0).random((5, 2))]
+    assert solid(cube) and not solid(flat) and not solid(cube[:3])
+    assert len(merge_hulls([cube, cube + 0.02], 1, np.inf)) == 1

@@ -112,6 +112,17 @@ def convex_enough(mesh: trimesh.Trimesh, params: dict, rng: np.random.Generator)
     return None
 
 
+def solid(points: np.ndarray) -> bool:
+    """Whether points span a solid: CoACD can return a part of flat points (measured on the ABC
+    part), which has no volume, gives no engine a shape and no mass, and is left out (the union's
+    distance to the surface still measures what the rest covers)."""
+    if len(points) < 4:
+        return False
+    centred = points - points.mean(axis=0)
+    sv = np.linalg.svd(centred, compute_uv=False)
+    return bool(sv[2] > 1e-9 * max(sv[0], 1e-30))
+
+
 def _hull(points: np.ndarray) -> tuple[np.ndarray, float]:
     h = ConvexHull(points)
     return points[h.vertices], float(h.volume)
@@ -226,7 +237,7 @@ def decompose(mesh: trimesh.Trimesh, params: dict, seed: int) -> list[np.ndarray
         resolution=params["resolution"], mcts_iterations=params["mcts_iterations"],
         mcts_nodes=params["mcts_nodes"], mcts_max_depth=params["mcts_max_depth"],
         max_ch_vertex=cap, decimate=True, merge=params["merge"] == "coacd", seed=int(seed))
-    hulls = [np.asarray(v, dtype=np.float64) for v, _ in parts]
+    hulls = [h for h in (np.asarray(v, dtype=np.float64) for v, _ in parts) if solid(h)]
     if params["merge"] == "volume":
         hulls = merge_hulls(hulls, params["max_convex_hull"], params["merge_added_volume_rel"] * float(mesh.volume), cap,
                             params["merge_forced_max_added_rel"] * float(mesh.volume))
@@ -277,8 +288,49 @@ def hull_arrays(hulls: list[np.ndarray], mesh: trimesh.Trimesh, params: dict | N
                                 "(decompose.out_of_bound: reject)", record)
             if policy == "surface":
                 record["representation"] = "surface"
-    return {"hull_vertices": Array(verts, ("vertex", "xyz"), "m"),
-            "hull_ends": Array(ends, ("hull",), None, {"description": "exclusive cumulative ends into hull_vertices"})}, record
+    arrays = {"hull_vertices": Array(verts, ("vertex", "xyz"), "m"),
+              "hull_ends": Array(ends, ("hull",), None, {"description": "exclusive cumulative ends into hull_vertices"})}
+    if record.get("representation") == "surface":
+        surface, record["simulated_surface"] = simulated_surface(mesh, params, rng)
+        if surface is not None:
+            arrays["surface_vertices"] = Array(np.asarray(surface.vertices, dtype=np.float64), ("surface_vertex", "xyz"), "m",
+                                               {"description": "the simulated surface (simulated_surface in the record)"})
+            arrays["surface_faces"] = Array(np.asarray(surface.faces, dtype=np.int64), ("surface_face", "corner"), None)
+    return arrays, record
+
+
+def simulated_surface(mesh: trimesh.Trimesh, params: dict, rng: np.random.Generator) -> tuple[trimesh.Trimesh | None, dict]:
+    """The triangle mesh an engine simulates as the exact surface: the mesh itself, or, where it has
+    more than ``surface_max_faces`` faces, a quadric-decimated copy of that many, kept only where it
+    is a closed manifold within the surface bound of the mesh (:func:`within_bound`, the same
+    samples both ways). PhysX makes a contact point per mesh vertex near a pad, and its step's time
+    follows them (measured on GRASPA's scissors scan, 65,536 faces: 279 contact points per check and
+    0.86 CPU-s per trial; 15 and 0.17 on its convex parts). Returns (the copy, or None for the mesh
+    itself; the record: faces, and the copy's distance to the mesh)."""
+    from ..mesh.decimate import quadric_decimate
+    from ..mesh.metrics import is_closed_manifold
+
+    n = len(mesh.faces)
+    cap = int(params["surface_max_faces"])
+    if cap <= 0 or n <= cap:
+        return None, {"faces": n, "decimated": False}
+    small = quadric_decimate(mesh, 1.0 - cap / n, COACD_INPUT_AGGRESSION)
+    if not is_closed_manifold(small):
+        return None, {"faces": n, "decimated": False, "why": "the decimated copy is not a closed manifold"}
+    figures = _figures(*_both_ways(mesh, small, params["distance_samples"], rng), mesh)
+    dist = {k: figures[k] for k in ("p99_mm", "hausdorff_mm")}
+    if not within_bound(figures, params):
+        return None, {"faces": n, "decimated": False, "why": "the decimated copy is out of the bound", **dist}
+    return small, {"faces": int(len(small.faces)), "decimated": True, **dist}
+
+
+def read_surface(arrays: dict) -> tuple[np.ndarray, np.ndarray] | None:
+    """(vertices, faces) of the simulated surface where the decompose store (or
+    :func:`hull_arrays`' arrays) holds a copy of its own."""
+    if "surface_vertices" not in arrays:
+        return None
+    data = [getattr(arrays[k], "data", arrays[k]) for k in ("surface_vertices", "surface_faces")]
+    return data[0], data[1]
 
 
 def read_hulls(arrays: dict[str, np.ndarray]) -> list[np.ndarray]:

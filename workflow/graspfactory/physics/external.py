@@ -26,7 +26,7 @@ from ..grippers import find_gripper, load_gripper
 from ..mesh.repair import repair
 from ..objects import SELF_DESCRIBING, load_mesh_file, metres_per_unit
 from ..store import Array, provenance, store_digest, write_store
-from .decompose import decompose, hull_arrays
+from .decompose import decompose, hull_arrays, read_surface
 from .protocol import ObjectModel, inertia_per_kg, object_mass
 from .robust import trials_for
 from .stages import (SUPPORT_MODES, evaluate_robust, protocol_for, representation_record, robust_arrays, robust_summary,
@@ -127,8 +127,8 @@ def external_mesh(mesh_path: str | Path, scale: float, repair_params: dict, deco
                          seeds.rng_for(seed, object_id, "repair", "distance"))
     dseed = seeds.int_seed_for(seed, object_id, "evaluate", "decompose")
     hulls = decompose(repaired, decompose_params, dseed)
-    _, record = hull_arrays(hulls, repaired, decompose_params, dseed, object_id)
-    return repaired, hulls, record
+    arrays, record = hull_arrays(hulls, repaired, decompose_params, dseed, object_id)
+    return repaired, hulls, dict(record, surface_mesh=read_surface(arrays))  # the simulated surface's own copy
 
 
 def external_object(repaired, hulls, params: dict, record: dict | None = None) -> ObjectModel:
@@ -138,7 +138,7 @@ def external_object(repaired, hulls, params: dict, record: dict | None = None) -
     return ObjectModel(hulls, object_mass(params, repaired.volume), float(repaired.volume), np.asarray(repaired.center_mass),
                        repaired.vertices, repaired.faces, inertia_per_kg(repaired),
                        representation=record.get("representation", "parts"),
-                       parts_within_bound=record.get("surface_within_bound"))
+                       parts_within_bound=record.get("surface_within_bound"), surface_mesh=record.get("surface_mesh"))
 
 
 def against_reference(ours: np.ndarray, ref: np.ndarray) -> dict:

@@ -147,6 +147,14 @@ class ObjectModel:
     #: whether the parts' union is within the surface bound (the decompose record's
     #: ``surface_within_bound``; None where unknown: an object given as parts alone)
     parts_within_bound: bool | None = None
+    #: (vertices, faces) of the surface simulated for ``representation`` ``"surface"`` where it is
+    #: not ``vertices`` and ``faces`` themselves (a decimated copy within the bound of a dense mesh:
+    #: ``decompose.simulated_surface``)
+    surface_mesh: tuple | None = None
+
+    def simulated_mesh(self) -> tuple[np.ndarray, np.ndarray]:
+        """(vertices, faces) an engine simulates as the exact surface."""
+        return self.surface_mesh if self.surface_mesh is not None else (self.vertices, self.faces)
 
     def __post_init__(self):
         if self.representation not in ("parts", "surface"):

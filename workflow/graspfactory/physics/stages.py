@@ -13,7 +13,7 @@ from ..errors import Rejection
 from ..grippers import Gripper, load_gripper
 from ..stage import read_mesh, run_stage
 from ..store import Array, partial_path, read_arrays, read_meta
-from .decompose import decompose, hull_arrays, read_hulls
+from .decompose import decompose, hull_arrays, read_hulls, read_surface
 from .engines import EngineModelError, engine, engine_info, engine_name
 from .labels import FAILURES
 from .protocol import (MOTION, ObjectModel, Outcome, below_support, not_simulated_collision, object_mass,
@@ -42,7 +42,8 @@ def run_decompose(src: str, object_id: str, out: str, params: dict, config_seed:
 
 def object_model(convex_store: str, mesh_store: str | None, params: dict) -> ObjectModel:
     meta = read_meta(convex_store)
-    hulls = read_hulls(read_arrays(convex_store))
+    convex_arrays = read_arrays(convex_store)
+    hulls = read_hulls(convex_arrays)
     volume = float(meta["record"]["mesh_volume_m3"])
     if "inertia_per_kg_m2" not in meta["record"]:
         raise ValueError(f"{convex_store}: a decompose store from before the part's inertia was recorded "
@@ -56,7 +57,7 @@ def object_model(convex_store: str, mesh_store: str | None, params: dict) -> Obj
     return ObjectModel(hulls, object_mass(params, volume), volume, np.asarray(rec["center_mass"]),
                        None if m is None else m.vertices, None if m is None else m.faces,
                        inertia_per_kg=np.asarray(rec["inertia_per_kg_m2"]), representation=representation,
-                       parts_within_bound=rec.get("surface_within_bound"))
+                       parts_within_bound=rec.get("surface_within_bound"), surface_mesh=read_surface(convex_arrays))
 
 
 def representation_record(obj: ObjectModel, params: dict) -> dict:

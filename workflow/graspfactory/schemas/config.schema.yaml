@@ -583,6 +583,20 @@ properties:
         description: >
           CoACD cuts a quadric-decimated copy of a mesh of more faces than this (where the copy stays a closed
           manifold); the parts are still judged against the mesh itself. 0: always the mesh itself.
+      surface_max_faces:
+        type: integer
+        minimum: 0
+        default: 5000
+        x-unit: "- (faces)"
+        x-source: >
+          measured (GRASPA's scissors scan, 65,536 faces): PhysX makes a contact point per mesh vertex near a
+          pad, 279 per check, and a trial cost 0.86 CPU-s on the whole mesh against 0.31 on a 5,000-face copy
+          and 0.17 on the convex parts; the copy is kept only within the surface bound, so no contact moves
+          further than the parts may
+        description: >
+          An object simulated on its exact surface is simulated on a quadric-decimated copy of this many faces
+          where its mesh has more, if the copy is a closed manifold within the surface bound (the record's
+          simulated_surface says which); 0: always the mesh itself.
       max_ch_vertex:
         type: integer
         minimum: 8

@@ -179,7 +179,8 @@ def object_shapes(obj: ObjectModel, mat: px.PhysxMaterial, params: dict) -> list
     if obj.simulated_as(EXACT_SURFACE) == "surface":
         px.set_sdf_config(spacing=float(params["sdf_spacing"]), subgrid_size=SDF_SUBGRID,
                           num_threads_for_construction=1)
-        return [px.PhysxCollisionShapeTriangleMesh(sdf_mesh_file(obj.vertices, obj.faces, params["sdf_spacing"]),
+        vertices, faces = obj.simulated_mesh()
+        return [px.PhysxCollisionShapeTriangleMesh(sdf_mesh_file(vertices, faces, params["sdf_spacing"]),
                                                    np.ones(3, dtype=np.float32), mat, sdf=True)]
     return [px.PhysxCollisionShapeConvexMesh(np.ascontiguousarray(verts, dtype=np.float32),
                                              np.ones(3, dtype=np.float32), mat) for verts in obj.hulls]
