@@ -174,7 +174,10 @@ def main(argv: list[str] | None = None):
     rows = []
     for group, oid, path, scale in items(args.sets, Path(args.validation), args.objects):
         t = time.perf_counter()
-        rows.append(measure_one(group, oid, path, scale, cfg, gripper, args.grasps))
+        try:
+            rows.append(measure_one(group, oid, path, scale, cfg, gripper, args.grasps))
+        except Exception as e:  # a stage's error on one mesh: recorded with its reason, the others go on
+            rows.append({"set": group, "object": oid, "status": "error", "reason": f"{type(e).__name__}: {e}"})
         r = rows[-1]
         print(f"  {group:28s} {oid:18s} {r['status']:18s} " + (
             f"{r['parts']:3d} parts {r['decompose_cpu_s']:6.2f} cpu-s p99 {r['p99_mm']:.2f} max {r['max_mm']:.2f} "

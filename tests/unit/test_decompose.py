@@ -152,3 +152,40 @@ def test_a_flat_part_is_left_out():
     flat = np.c_[np.zeros(5), np.random.default_rng(0).random((5, 2))]
     assert solid(cube) and not solid(flat) and not solid(cube[:3])
     assert len(merge_hulls([cube, cube + 0.02], 1, np.inf)) == 1
+
+
+def test_a_dense_surface_is_simulated_on_a_copy_within_the_bound(params):
+    """A 20,480-face sphere: simulated on a 2,000-face copy, which lies within the bound; where the
+    bound is tighter than the copy, on the mesh itself, with the reason."""
+    from graspfactory.physics.decompose import read_surface, simulated_surface
+
+    sphere = trimesh.creation.icosphere(subdivisions=5, radius=0.03)
+    p = dict(params, surface_max_faces=2000)
+    copy, rec = simulated_surface(sphere, p, np.random.default_rng(0))
+    assert rec["decimated"] and rec["faces"] == len(copy.faces) <= 2000 and copy.is_watertight
+    assert rec["p99_mm"] <= p["max_p99_mm"] and rec["hausdorff_mm"] <= p["max_surface_mm"]
+    none, why = simulated_surface(sphere, dict(p, max_p99_mm=1e-4), np.random.default_rng(0))
+    assert none is None and not why["decimated"] and "out of the bound" in why["why"]
+    assert simulated_surface(sphere, dict(p, surface_max_faces=0), np.random.default_rng(0))[0] is None
+    # the store's arrays carry the copy for an object out of the bound, which the model then simulates
+    arrays, record = hull_arrays([sphere.convex_hull.vertices * 0.8],  # a part 6 mm inside: out of the bound
+                                 sphere, p, 3, "sphere")
+    assert record["representation"] == "surface" and record["simulated_surface"]["decimated"]
+    v, f = read_surface(arrays)
+    assert len(f) == record["simulated_surface"]["faces"] and v.shape[1] == 3
+
+
+def test_a_mesh_that_touches_itself_is_not_given_to_the_sdf(params):
+    """Two cubes sharing one corner point, kept apart by separate vertices: closed, but PhysX
+    would weld the corner into a non-manifold mesh. Out of the bound, it is simulated on its parts
+    (flagged) with the reason, not on a signed distance field that is not defined there."""
+    from graspfactory.physics.decompose import self_touching
+
+    a = trimesh.creation.box((0.02, 0.02, 0.02))
+    b = a.copy()
+    b.apply_translation([0.02, 0.02, 0.02])
+    pair = trimesh.util.concatenate([a, b])
+    assert pair.is_watertight and self_touching(pair) == 2 and self_touching(a) == 0
+    _, rec = hull_arrays([pair.convex_hull.vertices], pair, params, 3, "pair")
+    assert not rec["surface_within_bound"] and rec["representation"] == "parts"
+    assert "touches itself at 2 vertices" in rec["surface_unsuitable"]

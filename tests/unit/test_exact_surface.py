@@ -70,3 +70,24 @@ def test_the_sdf_is_cooked_from_one_file_per_mesh_and_spacing(tmp_path):
     v = np.array([[float(x) for x in r[1:]] for r in rows if r[0] == "v"])
     f = np.array([[int(x) - 1 for x in r[1:]] for r in rows if r[0] == "f"])
     assert np.array_equal(v, m.vertices.astype(np.float32).astype(np.float64)) and np.array_equal(f, m.faces)
+
+
+def test_the_report_lists_what_was_simulated_and_why_it_is_flagged(tmp_path):
+    from graspfactory.report import write_report
+    from graspfactory.store import Array, provenance, write_store
+
+    def store(name, record):
+        path = tmp_path / f"{name}.zarr"
+        write_store(path, {"x": Array(np.zeros(1), ("grasp",))},
+                    provenance(stage="evaluate", object_id=name, params={}, gripper="franka_panda", inputs={},
+                               record=record, seed=0))
+        return path
+
+    surface = store("a", {"simulated_as": "surface", "flagged": False, "engine": {"name": "sapien"},
+                          "parts_surface_mm": {"p99_mm": 2.5, "hausdorff_mm": 4.0}})
+    parts = store("b", {"simulated_as": "parts", "flagged": True, "engine": {"name": "mujoco"},
+                        "parts_surface_mm": {"p99_mm": 2.5, "hausdorff_mm": 4.0}})
+    rows = write_report([surface, parts], tmp_path / "objects.tsv")
+    assert [(r["simulated_as"], r["parts_p99_mm"], r["parts_max_mm"], r["flagged"]) for r in rows] == [
+        ("surface", "2.50", "4.00", "no"), ("parts", "2.50", "4.00", "yes")]
+    assert rows[0]["why_flagged"] == "" and "mujoco simulated them" in rows[1]["why_flagged"]

@@ -317,10 +317,10 @@ def test_full_run_reports_every_object_and_the_rejection(tiny_run):
     assert all(r[3] == "ok" for r in ok)
     # what SAPIEN simulated and how far the parts lie from the surface: the kingpin nut's parts
     # are within the bound (0.45 mm at the 99th percentile), so it is simulated on them
-    assert report[0].split("\t")[6:] == ["simulated_as", "parts_p99_mm", "parts_max_mm", "flagged"]
+    assert report[0].split("\t")[6:] == ["simulated_as", "parts_p99_mm", "parts_max_mm", "flagged", "why_flagged"]
     nut = [r for r in ok if r[0] == "kingpin_nut"]
     assert all(r[6] == "parts" and 0 < float(r[7]) <= float(r[8]) < 1.0 and r[9] == "no" for r in nut), nut
-    assert all(r[6] in ("surface", "parts") and r[9] == "no" for r in ok), ok
+    assert all(r[6] in ("surface", "parts") and r[9] == "no" and r[10] == "" for r in ok), ok
     for g in ("franka_panda", "robotiq_2f85"):
         meta = read_meta(wd / f"results/grasps/{g}/kingpin_nut/clusters.zarr")
         assert meta["status"] == "ok" and meta["record"]["clusters"] > 0

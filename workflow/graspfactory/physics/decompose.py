@@ -287,7 +287,13 @@ def hull_arrays(hulls: list[np.ndarray], mesh: trimesh.Trimesh, params: dict | N
                                 f"{params['max_p99_mm']} and {params['max_surface_mm']} mm "
                                 "(decompose.out_of_bound: reject)", record)
             if policy == "surface":
-                record["representation"] = "surface"
+                touching = self_touching(mesh)
+                if touching:  # PhysX welds coincident vertices: its SDF would be of a non-manifold mesh
+                    record["surface_unsuitable"] = (f"the mesh touches itself at {touching} vertices, which PhysX "
+                                                    "welds into a non-manifold mesh whose signed distance is not "
+                                                    "defined there: simulated on the parts, flagged")
+                else:
+                    record["representation"] = "surface"
     arrays = {"hull_vertices": Array(verts, ("vertex", "xyz"), "m"),
               "hull_ends": Array(ends, ("hull",), None, {"description": "exclusive cumulative ends into hull_vertices"})}
     if record.get("representation") == "surface":
@@ -297,6 +303,16 @@ def hull_arrays(hulls: list[np.ndarray], mesh: trimesh.Trimesh, params: dict | N
                                                {"description": "the simulated surface (simulated_surface in the record)"})
             arrays["surface_faces"] = Array(np.asarray(surface.faces, dtype=np.int64), ("surface_face", "corner"), None)
     return arrays, record
+
+
+def self_touching(mesh: trimesh.Trimesh) -> int:
+    """How many vertices share their float32 position with another vertex: where a closed mesh
+    touches itself (two sheets meeting at a point or an edge, kept apart by separate vertices).
+    PhysX welds them on loading, and its SDF of the welded, non-manifold mesh is not defined there
+    ("Mesh is not suitable for SDF", measured on Thingi10K's 49883)."""
+    v = np.asarray(mesh.vertices, dtype=np.float32)
+    _, counts = np.unique(v, axis=0, return_counts=True)
+    return int(counts[counts > 1].sum())
 
 
 def simulated_surface(mesh: trimesh.Trimesh, params: dict, rng: np.random.Generator) -> tuple[trimesh.Trimesh | None, dict]:
@@ -315,7 +331,7 @@ def simulated_surface(mesh: trimesh.Trimesh, params: dict, rng: np.random.Genera
     if cap <= 0 or n <= cap:
         return None, {"faces": n, "decimated": False}
     small = quadric_decimate(mesh, 1.0 - cap / n, COACD_INPUT_AGGRESSION)
-    if not is_closed_manifold(small):
+    if not is_closed_manifold(small) or self_touching(small):
         return None, {"faces": n, "decimated": False, "why": "the decimated copy is not a closed manifold"}
     figures = _figures(*_both_ways(mesh, small, params["distance_samples"], rng), mesh)
     dist = {k: figures[k] for k in ("p99_mm", "hausdorff_mm")}

@@ -29,8 +29,8 @@ from ..store import Array, provenance, store_digest, write_store
 from .decompose import decompose, hull_arrays, read_surface
 from .protocol import ObjectModel, inertia_per_kg, object_mass
 from .robust import trials_for
-from .stages import (SUPPORT_MODES, evaluate_robust, protocol_for, representation_record, robust_arrays, robust_summary,
-                     support_starts)
+from .stages import (SUPPORT_MODES, evaluate_robust, parts_figures, protocol_for, representation_record, robust_arrays,
+                     robust_summary, support_starts)
 
 
 def read_grasp_file(path: str | Path, max_width: float) -> dict:
@@ -202,7 +202,7 @@ def evaluate_external(*, grasps: str | Path, mesh: str | Path, gripper: str | Pa
         summary["support"] = {"trials_moved": int((st.shift > 0).sum()), "trials_blocked": int(st.blocked.sum()),
                               "trials": int(len(st.shift))}
     summary.update({"mass_kg": float(obj.mass), "friction": params["friction"], **representation_record(obj, params),
-                    "parts_surface_mm": {k: parts_record.get("surface", {}).get(k) for k in ("p99_mm", "hausdorff_mm")}})
+                    **parts_figures(parts_record)})
     if "reference_success" in g:
         ref = g["reference_success"][:n]
         summary["against_reference"] = against_reference(arrays["success"].data, ref)

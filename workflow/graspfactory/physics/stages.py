@@ -69,6 +69,15 @@ def representation_record(obj: ObjectModel, params: dict) -> dict:
             "flagged": obj.flagged(exact)}
 
 
+def parts_figures(decompose_record: dict) -> dict:
+    """For the evaluate record: the parts' distance to the surface (mm) from the decompose record,
+    and why the exact surface was not simulated where it was unsuitable."""
+    out = {"parts_surface_mm": {k: decompose_record.get("surface", {}).get(k) for k in ("p99_mm", "hausdorff_mm")}}
+    if decompose_record.get("surface_unsuitable"):
+        out["surface_unsuitable"] = decompose_record["surface_unsuitable"]
+    return out
+
+
 def protocol_for(params: dict, gripper: Gripper) -> dict:
     try:
         return params["protocols"][gripper.name]
@@ -307,9 +316,7 @@ def run_evaluate(clusters: str, grasps: str, convex: str, mesh_store: str, gripp
         record = robust_summary(labels, params)
         record.update({"mass_kg": obj.mass, "friction": params["friction"], "center_mass": obj.com.tolist(),
                        "representatives": int(len(reps)), "engine": engine_info(engine_name(params)),
-                       **representation_record(obj, params),
-                       "parts_surface_mm": {k: read_meta(convex)["record"].get("surface", {}).get(k)
-                                            for k in ("p99_mm", "hausdorff_mm")}})
+                       **representation_record(obj, params), **parts_figures(read_meta(convex)["record"])})
         write_recording(recording, object_id, gripper, obj, poses, widths, [lb.outcomes[0] for lb in labels], params,
                         workers, [lb.probability for lb in labels])
         return arrays, record
