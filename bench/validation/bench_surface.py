@@ -17,7 +17,8 @@ seeded by its name as ``evaluate-grasps`` seeds it):
   its own, once per object and process), against the kingpin bolt's on its two convex parts (the
   issue's reference); and the same grasps on the other representation, how many labels (success
   or not) it changes: where the parts are out of the bound, what their error changes; within it,
-  an invariance the exact surface must keep.
+  an invariance the exact surface must keep (not on a mesh that touches itself, which is never
+  simulated on its surface).
 
     python bench/validation/bench_surface.py [--sets default ycb abc acronym thingi10k]
         [--grasps 6] [--validation DIR] [--objects ID ...]
@@ -48,7 +49,7 @@ from graspfactory.grasps.collide import collide  # noqa: E402
 from graspfactory.grasps.sample import MESH_NAMES, sample_grasps  # noqa: E402
 from graspfactory.mesh.repair import repair  # noqa: E402
 from graspfactory.objects import load_mesh_file, read_manifest  # noqa: E402
-from graspfactory.physics.decompose import decompose, hull_arrays, read_surface  # noqa: E402
+from graspfactory.physics.decompose import decompose, hull_arrays, read_surface, self_touching  # noqa: E402
 from graspfactory.physics.external import external_object  # noqa: E402
 from graspfactory.physics.stages import evaluate_grasps  # noqa: E402
 
@@ -142,13 +143,16 @@ def measure_one(group, oid, path, scale, cfg, gripper, k) -> dict:
         row["trial_cpu_s"], fails = cost_per_trial(obj, gripper, poses, widths, params)
         row["failures"] = {f: fails.count(f) for f in sorted(set(fails))}
         # the same grasps on the other representation: the labels the parts' error changes (out of
-        # bound), or an invariance the exact surface must keep (within it)
-        other = external_object(repaired, hulls, params, dict(rec, representation="surface"
-                                                              if rec["representation"] == "parts" else "parts"))
-        t_other, fails_other = cost_per_trial(other, gripper, poses, widths, params)
-        row["other_failures"] = {f: fails_other.count(f) for f in sorted(set(fails_other))}
-        row["labels_same_as_other"] = int(sum((a == "none") == (b == "none") for a, b in zip(fails, fails_other)))
-        row["trial_cpu_s_parts" if rec["representation"] == "surface" else "trial_cpu_s_surface"] = t_other
+        # bound), or an invariance the exact surface must keep (within it); not on a mesh that
+        # touches itself, whose SDF is not defined (decompose.self_touching)
+        row["self_touching_vertices"] = self_touching(repaired)
+        if row["self_touching_vertices"] == 0:
+            other = external_object(repaired, hulls, params, dict(rec, representation="surface"
+                                                                  if rec["representation"] == "parts" else "parts"))
+            t_other, fails_other = cost_per_trial(other, gripper, poses, widths, params)
+            row["other_failures"] = {f: fails_other.count(f) for f in sorted(set(fails_other))}
+            row["labels_same_as_other"] = int(sum((a == "none") == (b == "none") for a, b in zip(fails, fails_other)))
+            row["trial_cpu_s_parts" if rec["representation"] == "surface" else "trial_cpu_s_surface"] = t_other
     return row
 
 
@@ -217,9 +221,10 @@ def main(argv: list[str] | None = None):
             "p99_mm_max": max(r["p99_mm"] for r in sel), "max_mm_max": max(r["max_mm"] for r in sel),
             "trial_cost_vs_reference_parts_max": max((r["trial_cost_vs_reference_parts"] for r in costs), default=None),
             "slowest_trial": max(costs, key=lambda r: r["trial_cpu_s"])["object"] if costs else None,
-            "grasps": sum(r.get("grasps", 0) for r in sel),
+            "grasps": sum(r.get("grasps", 0) for r in sel if "labels_same_as_other" in r),
             "labels_same_as_other": sum(r.get("labels_same_as_other", 0) for r in sel),
-            "grasps_within_bound": sum(r.get("grasps", 0) for r in sel if r["within_bound"]),
+            "grasps_within_bound": sum(r.get("grasps", 0) for r in sel if r["within_bound"] and "labels_same_as_other" in r),
+            "flagged": sum(r["representation"] == "parts" and not r["within_bound"] for r in sel),
             "labels_same_within_bound": sum(r.get("labels_same_as_other", 0) for r in sel if r["within_bound"]),
         }
     print(table([{"group": k, **v} for k, v in summary.items()],
