@@ -357,3 +357,23 @@ def test_missing_facts_raise_instead_of_becoming_defaults(tmp_path):
         stats.mesh_metrics_rows([str(stl)])
     mm = stats.mesh_metrics_rows([str(stl)], 0.001)[0]
     assert mm["triangles"] == 12 and 0.01 < mm["edge_length_mean"] < 0.06  # metres
+
+
+
+def test_a_dataset_from_before_a_field_was_added_still_opens(tmp_path):
+    """A dataset merged before ``grasps/flagged`` existed opens, and reads it as the layout's
+    default (no label was flagged then), so that ``diff`` compares it with one made after."""
+    import shutil
+
+    import zarr
+
+    root = make_results(tmp_path / "results", {"a": (6, 2), "b": (4, 0)})
+    _, ds = do_merge(root, ["a", "b"], tmp_path / "new")
+    assert ds.object("a").grasps["flagged"].dtype == bool and not ds.object("a").grasps["flagged"].any()
+    shutil.copytree(tmp_path / "new", tmp_path / "old")
+    del zarr.open_group(tmp_path / "old" / f"{G}.zarr", mode="a")["grasps"]["flagged"]
+    zarr.consolidate_metadata(tmp_path / "old" / f"{G}.zarr")
+    old = graspfactory.load(tmp_path / "old" / f"{G}.zarr")
+    assert "flagged" not in zarr.open_group(tmp_path / "old" / f"{G}.zarr", mode="r")["grasps"]
+    assert list(old.object("b").grasps["flagged"]) == [False] * 4
+    assert diff.diff_datasets(tmp_path / "old", tmp_path / "new")["grippers"][G]["objects_changed"] == {}

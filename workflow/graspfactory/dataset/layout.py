@@ -116,6 +116,12 @@ OBJECT_FIELDS: dict[str, Field] = {
     "rows_sha256": Field(str, (), ("object",), None, "sha256 of this object's rows (see dataset.merge)"),
 }
 
+#: Per-grasp fields added to the layout after datasets were made with it, and what a dataset
+#: without one reads as (``load.Dataset``), so that one made before still opens and ``diff``
+#: compares it: ``grasps/flagged`` did not exist before the surface bound, when no label was
+#: flagged.
+ADDED_LATER: dict[str, object] = {"grasps/flagged": False}
+
 #: The per-object artifacts whose sha256 the dataset records (objects/artifact_sha256 columns).
 ARTIFACTS = ("import", "repair", "decimate", "candidates", "collision_free", "clusters", "eval")
 

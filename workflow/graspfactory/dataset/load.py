@@ -22,7 +22,7 @@ from typing import Any
 import numpy as np
 
 from ..store import NAMESPACE, open_read
-from .layout import FAILURE_VALUES, RAGGED, SPLITS
+from .layout import ADDED_LATER, FAILURE_VALUES, RAGGED, SPLITS
 
 _BLOCK_ROWS = 1 << 18  # rows per read in a pass (a few shards of the pose array)
 
@@ -88,11 +88,15 @@ class Dataset:
         self._index = {o: i for i, o in enumerate(self.object_ids)}
         if len(self._index) != len(self.object_ids):
             raise ValueError(f"{self.path}: an object id appears twice")
-        missing = [name for fields in RAGGED.values() for name in fields if name not in self._g]
+        missing = [name for fields in RAGGED.values() for name in fields
+                   if name not in self._g and name not in ADDED_LATER]
         if missing:
-            raise ValueError(f"{self.path}: no {', '.join(missing)}: a dataset of an older layout (before the "
-                             "robust label); merge it again")
-        self._arrays = {name: self._g[name] for fields in RAGGED.values() for name in fields}
+            raise ValueError(f"{self.path}: no {', '.join(missing)}: a dataset of an older layout; merge it again")
+        self._arrays = {}
+        for e, fields in RAGGED.items():
+            end = int(self.ends[e][-1]) if len(self.ends[e]) else 0
+            for name, f in fields.items():  # a field added to the layout later reads as its default
+                self._arrays[name] = self._g[name] if name in self._g else np.full(end, ADDED_LATER[name], f.dtype)
         self._extra = {}
         if "grasps" in self._g and "source_quality" in self._g["grasps"]:
             self._extra = {f"grasps/source_quality/{k}": a for k, a in self._g["grasps/source_quality"].arrays()}
