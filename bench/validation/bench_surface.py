@@ -17,8 +17,8 @@ seeded by its name as ``evaluate-grasps`` seeds it):
   its own, once per object and process), against the kingpin bolt's on its two convex parts (the
   issue's reference); and the same grasps on the other representation, how many labels (success
   or not) it changes: where the parts are out of the bound, what their error changes; within it,
-  an invariance the exact surface must keep (not on a mesh that touches itself, which is never
-  simulated on its surface).
+  an invariance the exact surface must keep (not on a mesh whose SDF would not be defined
+  everywhere, which is never simulated on its surface).
 
     python bench/validation/bench_surface.py [--sets default ycb abc acronym thingi10k]
         [--grasps 6] [--validation DIR] [--objects ID ...]
@@ -49,7 +49,7 @@ from graspfactory.grasps.collide import collide  # noqa: E402
 from graspfactory.grasps.sample import MESH_NAMES, sample_grasps  # noqa: E402
 from graspfactory.mesh.repair import repair  # noqa: E402
 from graspfactory.objects import load_mesh_file, read_manifest  # noqa: E402
-from graspfactory.physics.decompose import decompose, hull_arrays, read_surface, self_touching  # noqa: E402
+from graspfactory.physics.decompose import decompose, hull_arrays, read_surface, sdf_unsuitable  # noqa: E402
 from graspfactory.physics.external import external_object  # noqa: E402
 from graspfactory.physics.stages import evaluate_grasps  # noqa: E402
 
@@ -143,10 +143,10 @@ def measure_one(group, oid, path, scale, cfg, gripper, k) -> dict:
         row["trial_cpu_s"], fails = cost_per_trial(obj, gripper, poses, widths, params)
         row["failures"] = {f: fails.count(f) for f in sorted(set(fails))}
         # the same grasps on the other representation: the labels the parts' error changes (out of
-        # bound), or an invariance the exact surface must keep (within it); not on a mesh that
-        # touches itself, whose SDF is not defined (decompose.self_touching)
-        row["self_touching_vertices"] = self_touching(repaired)
-        if row["self_touching_vertices"] == 0:
+        # bound), or an invariance the exact surface must keep (within it); not on a mesh whose SDF
+        # is not defined everywhere (decompose.sdf_unsuitable)
+        row["sdf_unsuitable"] = sdf_unsuitable(repaired)
+        if not row["sdf_unsuitable"]:
             other = external_object(repaired, hulls, params, dict(rec, representation="surface"
                                                                   if rec["representation"] == "parts" else "parts"))
             t_other, fails_other = cost_per_trial(other, gripper, poses, widths, params)

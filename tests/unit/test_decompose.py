@@ -189,3 +189,12 @@ def test_a_mesh_that_touches_itself_is_not_given_to_the_sdf(params):
     _, rec = hull_arrays([pair.convex_hull.vertices], pair, params, 3, "pair")
     assert not rec["surface_within_bound"] and rec["representation"] == "parts"
     assert "touches itself at 2 vertices" in rec["surface_unsuitable"]
+
+
+def test_a_mesh_with_faces_of_no_area_is_not_given_to_the_sdf():
+    from graspfactory.physics.decompose import sdf_unsuitable
+
+    box = trimesh.creation.box((0.02, 0.02, 0.02))
+    assert sdf_unsuitable(box) == ""
+    flat = trimesh.Trimesh(box.vertices, np.vstack([box.faces, [[0, 1, 1]]]), process=False)  # a face of no area
+    assert "1 faces of no area" in sdf_unsuitable(flat)

@@ -287,11 +287,9 @@ def hull_arrays(hulls: list[np.ndarray], mesh: trimesh.Trimesh, params: dict | N
                                 f"{params['max_p99_mm']} and {params['max_surface_mm']} mm "
                                 "(decompose.out_of_bound: reject)", record)
             if policy == "surface":
-                touching = self_touching(mesh)
-                if touching:  # PhysX welds coincident vertices: its SDF would be of a non-manifold mesh
-                    record["surface_unsuitable"] = (f"the mesh touches itself at {touching} vertices, which PhysX "
-                                                    "welds into a non-manifold mesh whose signed distance is not "
-                                                    "defined there: simulated on the parts, flagged")
+                why = sdf_unsuitable(mesh)
+                if why:
+                    record["surface_unsuitable"] = why + ": simulated on the parts, flagged"
                 else:
                     record["representation"] = "surface"
     arrays = {"hull_vertices": Array(verts, ("vertex", "xyz"), "m"),
@@ -315,6 +313,21 @@ def self_touching(mesh: trimesh.Trimesh) -> int:
     return int(counts[counts > 1].sum())
 
 
+def sdf_unsuitable(mesh: trimesh.Trimesh) -> str:
+    """Why PhysX's SDF of this closed mesh would not be defined everywhere, or "" where it is: the
+    mesh touches itself (:func:`self_touching`), or has faces of no area, which PhysX's loading
+    drops, leaving holes ("Input mesh is not watertight"; stepping such an SDF took minutes on
+    Thingi10K's 96590 and 49220)."""
+    touching = self_touching(mesh)
+    if touching:
+        return (f"the mesh touches itself at {touching} vertices, which PhysX welds into a non-manifold mesh "
+                "whose signed distance is not defined there")
+    flat = int((np.asarray(mesh.area_faces) <= 1e-12 * max(float(mesh.area), 1e-30)).sum())
+    if flat:
+        return f"the mesh has {flat} faces of no area, which PhysX drops, leaving holes in its signed distance field"
+    return ""
+
+
 def simulated_surface(mesh: trimesh.Trimesh, params: dict, rng: np.random.Generator) -> tuple[trimesh.Trimesh | None, dict]:
     """The triangle mesh an engine simulates as the exact surface: the mesh itself, or, where it has
     more than ``surface_max_faces`` faces, a quadric-decimated copy of that many, kept only where it
@@ -331,7 +344,7 @@ def simulated_surface(mesh: trimesh.Trimesh, params: dict, rng: np.random.Genera
     if cap <= 0 or n <= cap:
         return None, {"faces": n, "decimated": False}
     small = quadric_decimate(mesh, 1.0 - cap / n, COACD_INPUT_AGGRESSION)
-    if not is_closed_manifold(small) or self_touching(small):
+    if not is_closed_manifold(small) or sdf_unsuitable(small):
         return None, {"faces": n, "decimated": False, "why": "the decimated copy is not a closed manifold"}
     figures = _figures(*_both_ways(mesh, small, params["distance_samples"], rng), mesh)
     dist = {k: figures[k] for k in ("p99_mm", "hausdorff_mm")}

@@ -613,9 +613,8 @@ properties:
         default: 20000
         x-unit: "- (samples)"
         x-source: >
-          stated reason: a 99th percentile of 2 x 20,000 samples rests on 400 of them, so a groove that
-          a part bridges over 1% of the surface shows; measured on the default objects, 2 x 4,000 samples
-          put the largest distance up to 0.3 mm under 2 x 20,000's (bench/validation/bench_surface.py)
+          stated reason: a 99th percentile of 2 x 20,000 samples rests on the 400 farthest, so a groove that
+          a part bridges over 1% of the surface shows; the issue that set the bound asks for at least 20,000
         description: >
           Surface samples on each of the mesh and the parts' union (each measured to the other) for the
           union's surface distance and the convex_first test.
@@ -645,9 +644,10 @@ properties:
         default: "surface"
         x-unit: "-"
         x-source: >
-          measured (bench/validation/bench_surface.py): no CoACD setting within the 10 CPU-s budget brings
-          the default parts' grooves within the bound, and SAPIEN's SDF of the triangle mesh collides the
-          exact surface at a cost per trial within the bound
+          measured (bench/validation/bench_surface.py): 10 of the 13 default objects' parts are out of the
+          bound with the settings above, and SAPIEN's SDF of the triangle mesh collides the exact surface on
+          the CPU (a ring's bore stays open: tests/unit/test_exact_surface.py) at 1.3 to 2.9 times the
+          kingpin bolt's cost per trial on its parts; finer CoACD settings cost more than the 10 CPU-s budget
         description: >
           What an object whose parts stay out of the bound gets. surface: engines that can collide a moving
           body's exact surface (SAPIEN) simulate the repaired mesh (record.representation: surface); the
