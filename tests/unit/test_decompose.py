@@ -198,3 +198,15 @@ def test_a_mesh_with_faces_of_no_area_is_not_given_to_the_sdf():
     assert sdf_unsuitable(box) == ""
     flat = trimesh.Trimesh(box.vertices, np.vstack([box.faces, [[0, 1, 1]]]), process=False)  # a face of no area
     assert "1 faces of no area" in sdf_unsuitable(flat)
+
+
+def test_a_mesh_whose_bodies_overlap_is_not_given_to_the_sdf():
+    """A box inside a box (Thingi10K's 61459 has one solid inside another): inside and outside are
+    not defined there, and PhysX stepped such an SDF without end. Two boxes apart are fine."""
+    from graspfactory.physics.decompose import sdf_unsuitable
+
+    outer, inner = trimesh.creation.box((0.04, 0.04, 0.04)), trimesh.creation.box((0.01, 0.01, 0.01))
+    apart = inner.copy()
+    apart.apply_translation([0.1, 0.0, 0.0])
+    assert "1 pairs of the mesh's closed bodies overlap" in sdf_unsuitable(trimesh.util.concatenate([outer, inner]))
+    assert sdf_unsuitable(trimesh.util.concatenate([outer, apart])) == ""

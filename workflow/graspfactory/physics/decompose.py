@@ -325,7 +325,34 @@ def sdf_unsuitable(mesh: trimesh.Trimesh) -> str:
     flat = int((np.asarray(mesh.area_faces) <= 1e-12 * max(float(mesh.area), 1e-30)).sum())
     if flat:
         return f"the mesh has {flat} faces of no area, which PhysX drops, leaving holes in its signed distance field"
+    overlap = overlapping_bodies(mesh)
+    if overlap:
+        return (f"{overlap} pairs of the mesh's closed bodies overlap, where a signed distance by inside and "
+                "outside is not defined")
     return ""
+
+
+def overlapping_bodies(mesh: trimesh.Trimesh, max_bodies: int = 64) -> int:
+    """How many pairs of the mesh's bodies overlap by more than a millionth of its volume: one
+    solid inside another (Thingi10K's 61459, whose SDF PhysX stepped for minutes without end) or
+    the ABC part's three solids. Above ``max_bodies`` bodies every pair is counted as overlapping
+    (not checked: the check grows with their square)."""
+    bodies = mesh.split(only_watertight=False) if mesh.body_count > 1 else []
+    if len(bodies) < 2:
+        return 0
+    if len(bodies) > max_bodies:
+        return len(bodies) * (len(bodies) - 1) // 2
+    solids = [manifold3d.Manifold(manifold3d.Mesh(np.asarray(b.vertices, np.float32), np.asarray(b.faces, np.uint32)))
+              for b in bodies]
+    boxes = [b.bounds for b in bodies]
+    tol = 1e-6 * abs(float(mesh.volume))
+    n = 0
+    for i in range(len(solids)):
+        for j in range(i + 1, len(solids)):
+            if np.all(boxes[i][0] <= boxes[j][1]) and np.all(boxes[j][0] <= boxes[i][1]) \
+                    and (solids[i] ^ solids[j]).volume() > tol:
+                n += 1
+    return n
 
 
 def simulated_surface(mesh: trimesh.Trimesh, params: dict, rng: np.random.Generator) -> tuple[trimesh.Trimesh | None, dict]:
