@@ -646,7 +646,7 @@ properties:
         x-source: >
           measured (bench/validation/bench_surface.py): 10 of the 13 default objects' parts are out of the
           bound with the settings above, and SAPIEN's SDF of the triangle mesh collides the exact surface on
-          the CPU (a ring's bore stays open: tests/unit/test_exact_surface.py) at 1.6 to 2.7 times the
+          the CPU (a ring's bore stays open: tests/unit/test_exact_surface.py) at 1.6 to 2.8 times the
           kingpin bolt's cost per trial on its parts; finer CoACD settings cost more than the 10 CPU-s budget
         description: >
           What an object whose parts stay out of the bound gets. surface: engines that can collide a moving
