@@ -200,8 +200,9 @@ def merge_hulls(hulls: list[np.ndarray], max_parts: int, max_added: float,
     return [parts[x][0] for x in sorted(alive)]
 
 
-#: fast-simplification's default aggressiveness, for CoACD's input (:func:`coacd_input`)
-COACD_INPUT_AGGRESSION = 7.0
+#: fast-simplification's default aggressiveness, for the decimated copies CoACD cuts (:func:`coacd_input`) and
+#: the simulator collides (:func:`simulated_surface`)
+DECIMATE_AGGRESSION = 7.0
 
 
 def coacd_input(mesh: trimesh.Trimesh, params: dict) -> trimesh.Trimesh:
@@ -215,7 +216,7 @@ def coacd_input(mesh: trimesh.Trimesh, params: dict) -> trimesh.Trimesh:
     n = len(mesh.faces)
     if params["max_faces"] <= 0 or n <= params["max_faces"]:
         return mesh
-    small = quadric_decimate(mesh, 1.0 - params["max_faces"] / n, COACD_INPUT_AGGRESSION)
+    small = quadric_decimate(mesh, 1.0 - params["max_faces"] / n, DECIMATE_AGGRESSION)
     return small if is_closed_manifold(small) else mesh
 
 
@@ -370,7 +371,7 @@ def simulated_surface(mesh: trimesh.Trimesh, params: dict, rng: np.random.Genera
     cap = int(params["surface_max_faces"])
     if cap <= 0 or n <= cap:
         return None, {"faces": n, "decimated": False}
-    small = quadric_decimate(mesh, 1.0 - cap / n, COACD_INPUT_AGGRESSION)
+    small = quadric_decimate(mesh, 1.0 - cap / n, DECIMATE_AGGRESSION)
     if not is_closed_manifold(small) or sdf_unsuitable(small):
         return None, {"faces": n, "decimated": False, "why": "the decimated copy is not a closed manifold"}
     figures = _figures(*_both_ways(mesh, small, params["distance_samples"], rng), mesh)
