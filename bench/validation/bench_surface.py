@@ -31,6 +31,7 @@ machine.
 from __future__ import annotations
 
 import argparse
+import os
 import statistics
 import sys
 import time
@@ -86,6 +87,12 @@ def items(sets, validation: Path, only=None):
     return sorted(out, key=lambda it: it[1] != REFERENCE)
 
 
+def cpu_s() -> float:
+    """CPU seconds of this process and of its finished children (CoACD runs in one)."""
+    t = os.times()
+    return t.user + t.system + t.children_user + t.children_system
+
+
 def cost_per_trial(obj, gripper, poses, widths, params) -> tuple[float, list[str]]:
     t = time.process_time()
     out = evaluate_grasps(obj, gripper, poses, widths, params, workers=1)
@@ -113,11 +120,12 @@ def measure_one(group, oid, path, scale, cfg, gripper, k) -> dict:
         return dict(row, status="rejected by repair", reason=e.reason)
     p = cfg["decompose"]
     dseed = seeds.int_seed_for(cfg["seed"], oid, "evaluate", "decompose")
+    t, runs = cpu_s(), []
+    hulls = decompose(repaired, p, dseed, runs)
+    row["decompose_cpu_s"] = cpu_s() - t
+    row["coacd_runs"] = runs
     t = time.process_time()
-    hulls = decompose(repaired, p, dseed)
-    row["decompose_cpu_s"] = time.process_time() - t
-    t = time.process_time()
-    arrays, rec = hull_arrays(hulls, repaired, p, dseed, oid)
+    arrays, rec = hull_arrays(hulls, repaired, p, dseed, oid, runs)
     rec = dict(rec, surface_mesh=read_surface(arrays))
     s = rec["surface"]
     row.update({"status": "ok", "faces": len(repaired.faces), "diag_mm": 1000 * float(np.linalg.norm(repaired.extents)),

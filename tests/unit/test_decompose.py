@@ -4,7 +4,7 @@ import numpy as np
 import pytest
 import trimesh
 
-from conftest import REPO, annulus
+from conftest import REPO, annulus, require_validation
 from graspfactory.errors import Rejection
 from graspfactory.physics.decompose import (PHYSX_HULL_VERTICES, decompose, hull_arrays, hull_union, hull_vertex_cap,
                                             merge_hulls, surface_bound, union_distance, within_bound)
@@ -156,7 +156,8 @@ def test_a_flat_part_is_left_out():
 
 def test_a_dense_surface_is_simulated_on_a_copy_within_the_bound(params):
     """A 20,480-face sphere: simulated on a 2,000-face copy, which lies within the bound; where the
-    bound is tighter than the copy, on the mesh itself, with the reason."""
+    bound is tighter than every copy (2,000, 4,000 and 8,000 faces), on the mesh itself, with the
+    reason and the copies tried."""
     from graspfactory.physics.decompose import read_surface, simulated_surface
 
     sphere = trimesh.creation.icosphere(subdivisions=5, radius=0.03)
@@ -165,7 +166,9 @@ def test_a_dense_surface_is_simulated_on_a_copy_within_the_bound(params):
     assert rec["decimated"] and rec["faces"] == len(copy.faces) <= 2000 and copy.is_watertight
     assert rec["p99_mm"] <= p["max_p99_mm"] and rec["hausdorff_mm"] <= p["max_surface_mm"]
     none, why = simulated_surface(sphere, dict(p, max_p99_mm=1e-4), np.random.default_rng(0))
-    assert none is None and not why["decimated"] and "out of the bound" in why["why"]
+    assert none is None and not why["decimated"] and "within the bound" in why["why"]
+    assert [t["faces"] for t in why["tried"]] == [2000, 4000, 8000]
+    assert all(t["why"] == "out of the bound" and t["p99_mm"] > 1e-4 for t in why["tried"])
     assert simulated_surface(sphere, dict(p, surface_max_faces=0), np.random.default_rng(0))[0] is None
     # the store's arrays carry the copy for an object out of the bound, which the model then simulates
     arrays, record = hull_arrays([sphere.convex_hull.vertices * 0.8],  # a part 6 mm inside: out of the bound
@@ -210,3 +213,60 @@ def test_a_mesh_whose_bodies_overlap_is_not_given_to_the_sdf():
     apart.apply_translation([0.1, 0.0, 0.0])
     assert "1 pairs of the mesh's closed bodies overlap" in sdf_unsuitable(trimesh.util.concatenate([outer, inner]))
     assert sdf_unsuitable(trimesh.util.concatenate([outer, apart])) == ""
+
+
+def _comb(teeth: int) -> trimesh.Trimesh:
+    """A comb: a spine with ``teeth`` thin teeth, which CoACD cuts tooth by tooth."""
+    parts = [trimesh.creation.box((0.01 + 0.006 * teeth, 0.01, 0.01))]
+    for i in range(teeth):
+        tooth = trimesh.creation.box((0.003, 0.03, 0.01))
+        tooth.apply_translation((-0.003 * teeth + 0.006 * i + 0.003, 0.02, 0.0))
+        parts.append(tooth)
+    return trimesh.boolean.union(parts, engine="manifold")
+
+
+def test_coacd_is_stopped_by_a_count_of_its_evaluations_never_a_clock(params):
+    """CoACD runs in a child process and is stopped at the iteration that would pass
+    ``max_evaluations``; then at twice the threshold with a quarter as many; then the convex hull.
+    Every run is in the record, and a run within its bound gives what an unbounded one gives."""
+    from graspfactory.physics.decompose import coacd_parts, hull_arrays, run_coacd
+
+    comb = _comb(6)
+    p = dict(params, convex_first=False)
+    free, n = run_coacd(comb, p, 5, p["threshold"], 10**6)
+    assert n > 4 and len(free) >= 4  # a spine and its teeth: several iterations' pools
+    same, m = run_coacd(comb, p, 5, p["threshold"], n)  # exactly its own count: not stopped
+    assert m == n and all(np.array_equal(a, b) for a, b in zip(free, same)) and len(free) == len(same)
+    stopped, k = run_coacd(comb, p, 5, p["threshold"], n - 1)
+    assert stopped is None and k < n
+    runs = []
+    parts = coacd_parts(comb, dict(p, max_evaluations=2), 5, runs)
+    assert [r["stopped"] for r in runs] == [True, True] and [r["max_evaluations"] for r in runs] == [2, 1]
+    assert runs[1]["threshold"] == 2 * p["threshold"]
+    assert len(parts) == 1 and len(parts[0]) == len(comb.convex_hull.vertices)  # the hull
+    _, record = hull_arrays(decompose(comb, dict(p, max_evaluations=2), 5, runs2 := []), comb, p, 5, "comb", runs2)
+    assert record["coacd_runs"] == runs and record["parts"] == 1
+
+
+@pytest.mark.validation
+def test_a_decimation_that_pinches_the_surface_is_closed_again(config):
+    """Quadric decimation of GRASPA's tomato soup can scan to 5,000 faces leaves edges of four
+    faces (measured); the copy CoACD cuts and the simulator collides is closed again and stays on
+    the scan."""
+    from graspfactory.mesh.decimate import quadric_decimate
+    from graspfactory.mesh.metrics import is_closed_manifold
+    from graspfactory.physics.decompose import DECIMATE_AGGRESSION, _both_ways, _figures, closed_decimation
+
+    from graspfactory import seeds
+    from graspfactory.mesh.repair import repair
+    from graspfactory.objects import load_mesh_file
+
+    raw, _ = load_mesh_file(require_validation("graspa", "objects", "tomato_soup_can", "nontextured.ply"), 1.0, "tomato")
+    scan, _ = repair(raw, config["repair"], "tomato", seeds.int_seed_for(0, "tomato", "repair"),
+                     seeds.rng_for(0, "tomato", "repair", "distance"))
+    assert is_closed_manifold(scan)
+    assert not is_closed_manifold(quadric_decimate(scan, 1.0 - 5000 / len(scan.faces), DECIMATE_AGGRESSION))
+    copy = closed_decimation(scan, 5000)
+    assert copy is not None and is_closed_manifold(copy) and 4500 <= len(copy.faces) <= 5000
+    d = _figures(*_both_ways(scan, copy, 20000, np.random.default_rng(0)), scan)
+    assert d["p99_mm"] <= 1.0 and d["hausdorff_mm"] <= 3.0, d  # within the default bound

@@ -1,4 +1,4 @@
-"""decompose: convex parts of the repaired mesh for the simulator (CoACD, seeded, in-process).
+"""decompose: convex parts of the repaired mesh for the simulator (CoACD, seeded, within an effort bound).
 
 Two passes, cheapest first:
 
@@ -9,8 +9,9 @@ Two passes, cheapest first:
    the repaired mesh is a closed manifold already, and CoACD's own preprocessing remeshes it on a
    voxel grid (preprocess_resolution), which moves the surface.
 
-CoACD with a fixed seed is deterministic; it is called in-process on vertex arrays and the shapes
-are built from those arrays (SAPIEN's own file-based CoACD path crashed on parts of ~2 cm).
+CoACD with a fixed seed is deterministic; it runs on vertex arrays in a child process on one thread
+(:func:`run_coacd`), stopped by a count of its part evaluations (never by a clock), and the
+shapes are built from those arrays (SAPIEN's own file-based CoACD path crashed on parts of ~2 cm).
 
 Either way the parts' union is measured against the repaired mesh (:func:`union_distance`): the
 boolean union of the hulls (manifold3d) is sampled against the mesh's surface, both ways, and the
@@ -22,7 +23,14 @@ exact surface where the engine can, or flagged, or rejected (:data:`OUT_OF_BOUND
 
 from __future__ import annotations
 
-import coacd
+import json
+import os
+import re
+import subprocess
+import sys
+import tempfile
+from pathlib import Path
+
 import manifold3d
 import numpy as np
 import point_cloud_utils as pcu
@@ -205,40 +213,124 @@ def merge_hulls(hulls: list[np.ndarray], max_parts: int, max_added: float,
 DECIMATE_AGGRESSION = 7.0
 
 
-def coacd_input(mesh: trimesh.Trimesh, params: dict) -> trimesh.Trimesh:
-    """The mesh CoACD cuts: the mesh itself, or, above ``max_faces`` faces, a quadric-decimated
-    copy of that many faces where it stays a closed manifold (CoACD's time grows with the faces:
-    measured on GRASPA's banana scan, 65,536 faces 9.5 CPU-s, 20,000 faces 2.6, parts as close to
-    the surface). The parts are judged against the mesh itself either way."""
+def closed_decimation(mesh: trimesh.Trimesh, faces: int) -> trimesh.Trimesh | None:
+    """A quadric-decimated copy of about ``faces`` faces that is a closed manifold, or None. Where
+    the decimation pinches the surface (an edge of four faces: measured on GRASPA's tomato soup,
+    potted meat and master chef cans at every target from 5,000 to 20,000 faces, each a handful of
+    edges), pymeshfix cuts the faces around the pinch and closes the hole; the caller judges the
+    copy against the mesh either way."""
+    import pymeshfix
+
     from ..mesh.decimate import quadric_decimate
     from ..mesh.metrics import is_closed_manifold
 
+    small = quadric_decimate(mesh, 1.0 - faces / len(mesh.faces), DECIMATE_AGGRESSION)
+    if is_closed_manifold(small):
+        return small
+    fix = pymeshfix.MeshFix(np.asarray(small.vertices, dtype=np.float64), np.asarray(small.faces, dtype=np.int32))
+    fix.repair()
+    fixed = trimesh.Trimesh(np.asarray(fix.points, dtype=np.float64), np.asarray(fix.faces, dtype=np.int64), process=False)
+    return fixed if is_closed_manifold(fixed) else None
+
+
+def coacd_input(mesh: trimesh.Trimesh, params: dict) -> trimesh.Trimesh:
+    """The mesh CoACD cuts: the mesh itself, or, above ``max_faces`` faces, a quadric-decimated
+    closed copy of that many faces (:func:`closed_decimation`; CoACD's time grows faster than
+    its faces: measured on GRASPA's pear scan, 20,000 faces 9.4 CPU-s, 10,000 2.4, 6,000 1.1, on one
+    thread). The parts are judged against the mesh itself either way."""
     n = len(mesh.faces)
     if params["max_faces"] <= 0 or n <= params["max_faces"]:
         return mesh
-    small = quadric_decimate(mesh, 1.0 - params["max_faces"] / n, DECIMATE_AGGRESSION)
-    return small if is_closed_manifold(small) else mesh
+    small = closed_decimation(mesh, params["max_faces"])
+    return mesh if small is None else small
 
 
-def decompose(mesh: trimesh.Trimesh, params: dict, seed: int) -> list[np.ndarray]:
-    """Convex parts (vertex arrays, object frame) of a watertight mesh."""
+#: CoACD in a child process (its own OpenMP runtime on one thread, so that its CPU time is one
+#: thread's and its result cannot depend on the machine's cores), logging each iteration's
+#: waiting pool: the parts it is about to evaluate (cut, or keep as convex enough)
+_COACD_CHILD = """
+import json, sys
+import numpy as np, coacd
+src, dst, kw = sys.argv[1], sys.argv[2], json.loads(sys.argv[3])
+m = np.load(src)
+coacd.set_log_level("info")
+parts = coacd.run_coacd(coacd.Mesh(m["vertices"], m["faces"]), **kw)
+sys.stdout.flush()
+v = [np.asarray(p[0], dtype=np.float64) for p in parts]
+np.savez(dst, vertices=np.concatenate(v) if v else np.zeros((0, 3)), ends=np.cumsum([len(p) for p in v], dtype=np.int64))
+"""
+_POOL = re.compile(r"waiting pool: (\d+)")
+
+
+def run_coacd(mesh: trimesh.Trimesh, params: dict, seed: int, threshold: float,
+              max_evaluations: int) -> tuple[list[np.ndarray] | None, int]:
+    """CoACD's parts of ``mesh`` (vertex arrays) at ``threshold``, run in a child process on one
+    thread (:data:`_COACD_CHILD`), and how many part evaluations it made; None for the parts
+    where it would make more than ``max_evaluations``: it is stopped at the iteration that would
+    pass them. CoACD's time follows its evaluations (each a tree search over cuts: about 10 ms at
+    the default search settings on this project's machine; Thingi10K's 49889, 56 faces, needs
+    1,211 of them), and the stop depends on their count alone, never on a clock, so the parts
+    are the same bytes on any machine."""
+    kw = {"threshold": float(threshold), "max_convex_hull": params["max_convex_hull"] if params["merge"] == "coacd" else -1,
+          "preprocess_mode": params["preprocess_mode"], "preprocess_resolution": params["preprocess_resolution"],
+          "resolution": params["resolution"], "mcts_iterations": params["mcts_iterations"],
+          "mcts_nodes": params["mcts_nodes"], "mcts_max_depth": params["mcts_max_depth"],
+          "max_ch_vertex": hull_vertex_cap(params), "decimate": True, "merge": params["merge"] == "coacd",
+          "seed": int(seed)}
+    with tempfile.TemporaryDirectory(prefix="graspfactory-coacd-") as tmp:
+        src, dst = Path(tmp) / "mesh.npz", Path(tmp) / "parts.npz"
+        np.savez(src, vertices=np.asarray(mesh.vertices, dtype=np.float64), faces=np.asarray(mesh.faces, dtype=np.int64))
+        env = dict(os.environ, OMP_NUM_THREADS="1")
+        proc = subprocess.Popen([sys.executable, "-c", _COACD_CHILD, str(src), str(dst), json.dumps(kw)],
+                                stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True, env=env)
+        evaluations, stopped, tail = 0, False, []
+        for line in proc.stdout:
+            tail = (tail + [line])[-20:]
+            m = _POOL.search(line)
+            if m and not stopped:
+                if evaluations + int(m.group(1)) > max_evaluations:
+                    stopped = True
+                    proc.kill()
+                else:
+                    evaluations += int(m.group(1))
+        rc = proc.wait()
+        if stopped:
+            return None, evaluations
+        if rc != 0 or not dst.exists():
+            raise RuntimeError(f"CoACD failed (exit {rc}): {''.join(tail)[-1500:]}")
+        out = np.load(dst)
+        v, ends = out["vertices"], out["ends"]
+        return (np.split(v, ends[:-1]) if len(ends) else []), evaluations
+
+
+def coacd_parts(mesh: trimesh.Trimesh, params: dict, seed: int, runs: list | None = None) -> list[np.ndarray]:
+    """CoACD's parts of ``mesh`` (:func:`coacd_input`), within an effort bound: at the config's
+    threshold with at most ``max_evaluations`` part evaluations; where that would take more, at
+    twice the threshold (fewer cuts) with at most a quarter as many; where that too would, the
+    mesh's convex hull, which the bound then judges like any parts. Each run (threshold, evaluations,
+    whether it was stopped) is appended to ``runs``."""
+    cut = coacd_input(mesh, params)
+    cap = int(params["max_evaluations"])
+    for threshold, limit in ((params["threshold"], cap), (2.0 * params["threshold"], max(cap // 4, 1))):
+        parts, n = run_coacd(cut, params, seed, threshold, limit)
+        if runs is not None:
+            runs.append({"threshold": float(threshold), "evaluations": n, "max_evaluations": limit,
+                         "stopped": parts is None})
+        if parts is not None:
+            return parts
+    return [np.asarray(mesh.convex_hull.vertices, dtype=np.float64)]
+
+
+def decompose(mesh: trimesh.Trimesh, params: dict, seed: int, runs: list | None = None) -> list[np.ndarray]:
+    """Convex parts (vertex arrays, object frame) of a watertight mesh; CoACD's runs (see
+    :func:`coacd_parts`) appended to ``runs`` where given."""
     rng = np.random.default_rng(np.random.SeedSequence([int(seed), 1]))
     if params["convex_first"]:
         hull = convex_enough(mesh, params, rng)
         if hull is not None:
             return [hull]
-    coacd.set_log_level("error")
     cap = hull_vertex_cap(params)
-    cut = coacd_input(mesh, params)
-    parts = coacd.run_coacd(
-        coacd.Mesh(np.asarray(cut.vertices, dtype=np.float64), np.asarray(cut.faces, dtype=np.int64)),
-        threshold=params["threshold"],
-        max_convex_hull=params["max_convex_hull"] if params["merge"] == "coacd" else -1,
-        preprocess_mode=params["preprocess_mode"], preprocess_resolution=params["preprocess_resolution"],
-        resolution=params["resolution"], mcts_iterations=params["mcts_iterations"],
-        mcts_nodes=params["mcts_nodes"], mcts_max_depth=params["mcts_max_depth"],
-        max_ch_vertex=cap, decimate=True, merge=params["merge"] == "coacd", seed=int(seed))
-    hulls = [h for h in (np.asarray(v, dtype=np.float64) for v, _ in parts) if solid(h)]
+    hulls = [h for h in coacd_parts(mesh, params, seed, runs) if solid(h)]
     if params["merge"] == "volume":
         hulls = merge_hulls(hulls, params["max_convex_hull"], params["merge_added_volume_rel"] * float(mesh.volume), cap,
                             params["merge_forced_max_added_rel"] * float(mesh.volume))
@@ -257,14 +349,15 @@ OUT_OF_BOUND = ("surface", "parts", "reject")
 
 
 def hull_arrays(hulls: list[np.ndarray], mesh: trimesh.Trimesh, params: dict | None = None,
-                seed: int = 0, object_id: str = "?") -> tuple[dict[str, Array], dict]:
+                seed: int = 0, object_id: str = "?", runs: list | None = None) -> tuple[dict[str, Array], dict]:
     """Hulls as flat vertices with exclusive cumulative ends, plus the mesh's mass properties (its
     volume, centre of mass and inertia per kg, which the engines give the body whatever the parts'
     overlap: ``hull_volume_ratio`` is the parts' volume sum over the mesh's) and,
     with ``params``, the union's surface distance to the mesh (``surface``), its bound, whether it
     is within it, and the representation the simulators get (``representation``: ``parts``, or
     ``surface`` for an object out of bound under ``out_of_bound: surface``; out of bound under
-    ``reject``, a :class:`~graspfactory.errors.Rejection`)."""
+    ``reject``, a :class:`~graspfactory.errors.Rejection`); with ``runs``, CoACD's runs
+    (``coacd_runs``: :func:`coacd_parts`; empty where the convex hull was enough)."""
     ends = np.cumsum([len(h) for h in hulls]).astype(np.int64)
     verts = np.concatenate(hulls) if hulls else np.zeros((0, 3))
     hull_volume = float(sum(trimesh.convex.convex_hull(h).volume for h in hulls))
@@ -272,6 +365,8 @@ def hull_arrays(hulls: list[np.ndarray], mesh: trimesh.Trimesh, params: dict | N
               "hull_volume_ratio": hull_volume / float(mesh.volume),
               "center_mass": np.asarray(mesh.center_mass).tolist(),
               "inertia_per_kg_m2": inertia_per_kg(mesh).tolist()}
+    if runs is not None:
+        record["coacd_runs"] = list(runs)
     if params is not None and hulls:
         rng = np.random.default_rng(np.random.SeedSequence([int(seed), 2]))
         surface = union_distance(mesh, hulls, params["distance_samples"], rng)
@@ -358,27 +453,31 @@ def overlapping_bodies(mesh: trimesh.Trimesh, max_bodies: int = 64) -> int:
 
 def simulated_surface(mesh: trimesh.Trimesh, params: dict, rng: np.random.Generator) -> tuple[trimesh.Trimesh | None, dict]:
     """The triangle mesh an engine simulates as the exact surface: the mesh itself, or, where it has
-    more than ``surface_max_faces`` faces, a quadric-decimated copy of that many, kept only where it
-    is a closed manifold within the surface bound of the mesh (:func:`within_bound`, the same
-    samples both ways). PhysX makes a contact point per mesh vertex near a pad, and its step's time
+    more than ``surface_max_faces`` faces, a closed quadric-decimated copy (:func:`closed_decimation`)
+    of that many, or of twice or four times as many where the smaller is not within the surface
+    bound of the mesh (:func:`within_bound`, the same samples both ways). PhysX makes a contact point per mesh vertex near a pad, and its step's time
     follows them (measured on GRASPA's scissors scan, 65,536 faces: 279 contact points per check and
     0.86 CPU-s per trial; 15 and 0.17 on its convex parts). Returns (the copy, or None for the mesh
-    itself; the record: faces, and the copy's distance to the mesh)."""
-    from ..mesh.decimate import quadric_decimate
-    from ..mesh.metrics import is_closed_manifold
-
+    itself; the record: faces, the copy's distance to the mesh, and the copies tried before it)."""
     n = len(mesh.faces)
     cap = int(params["surface_max_faces"])
     if cap <= 0 or n <= cap:
         return None, {"faces": n, "decimated": False}
-    small = quadric_decimate(mesh, 1.0 - cap / n, DECIMATE_AGGRESSION)
-    if not is_closed_manifold(small) or sdf_unsuitable(small):
-        return None, {"faces": n, "decimated": False, "why": "the decimated copy is not a closed manifold"}
-    figures = _figures(*_both_ways(mesh, small, params["distance_samples"], rng), mesh)
-    dist = {k: figures[k] for k in ("p99_mm", "hausdorff_mm")}
-    if not within_bound(figures, params):
-        return None, {"faces": n, "decimated": False, "why": "the decimated copy is out of the bound", **dist}
-    return small, {"faces": int(len(small.faces)), "decimated": True, **dist}
+    tried = []
+    for faces in (cap, 2 * cap, 4 * cap):  # the smallest copy within the bound (a fine feature may need more faces)
+        if faces >= n:
+            break
+        small = closed_decimation(mesh, faces)
+        if small is None or sdf_unsuitable(small):
+            tried.append({"faces": faces, "why": "not a closed manifold the SDF can take"})
+            continue
+        figures = _figures(*_both_ways(mesh, small, params["distance_samples"], rng), mesh)
+        dist = {k: figures[k] for k in ("p99_mm", "hausdorff_mm")}
+        if within_bound(figures, params):
+            return small, {"faces": int(len(small.faces)), "decimated": True, **dist, "tried": tried}
+        tried.append({"faces": faces, "why": "out of the bound", **dist})
+    return None, {"faces": n, "decimated": False, "why": "no decimated copy was a closed manifold within the bound",
+                  "tried": tried}
 
 
 def read_surface(arrays: dict) -> tuple[np.ndarray, np.ndarray] | None:

@@ -126,8 +126,9 @@ def external_mesh(mesh_path: str | Path, scale: float, repair_params: dict, deco
     repaired, _ = repair(mesh, repair_params, object_id, seeds.int_seed_for(seed, object_id, "repair"),
                          seeds.rng_for(seed, object_id, "repair", "distance"))
     dseed = seeds.int_seed_for(seed, object_id, "evaluate", "decompose")
-    hulls = decompose(repaired, decompose_params, dseed)
-    arrays, record = hull_arrays(hulls, repaired, decompose_params, dseed, object_id)
+    runs = []
+    hulls = decompose(repaired, decompose_params, dseed, runs)
+    arrays, record = hull_arrays(hulls, repaired, decompose_params, dseed, object_id, runs)
     return repaired, hulls, dict(record, surface_mesh=read_surface(arrays))  # the simulated surface's own copy
 
 

@@ -33,8 +33,8 @@ def run_decompose(src: str, object_id: str, out: str, params: dict, config_seed:
     seed = seeds.int_seed_for(config_seed, object_id, "evaluate", "decompose")
 
     def compute():
-        mesh = read_mesh(src)
-        return hull_arrays(decompose(mesh, params, seed), mesh, params, seed, object_id)
+        mesh, runs = read_mesh(src), []
+        return hull_arrays(decompose(mesh, params, seed, runs), mesh, params, seed, object_id, runs)
 
     return run_stage(out=out, stage="decompose", object_id=object_id, params=params,
                      inputs={"repair": src}, compute=compute, seed=seed)

@@ -574,15 +574,30 @@ properties:
       max_faces:
         type: integer
         minimum: 0
-        default: 20000
+        default: 10000
         x-unit: "- (faces)"
         x-source: >
-          measured (bench/validation/bench_surface.py's meshes): CoACD's time grows with the faces it cuts;
-          GRASPA's banana scan (65,536 faces) took 9.5 CPU-s whole and 2.6 at 20,000 faces, its parts' 99th
-          percentile distance 2.29 and 2.24 mm, against the 10 CPU-s budget per object
+          measured (bench/validation/bench_surface.py's meshes, CoACD on one thread): CoACD's time grows faster
+          than the faces it cuts; GRASPA's pear scan took 9.4 CPU-s at 20,000 faces, 2.4 at 10,000 and 1.1 at
+          6,000 (its parts' 99th percentile distance 2.64, 2.36 and 1.65 mm), against the 10 CPU-s budget per object
         description: >
-          CoACD cuts a quadric-decimated copy of a mesh of more faces than this (where the copy stays a closed
-          manifold); the parts are still judged against the mesh itself. 0: always the mesh itself.
+          CoACD cuts a quadric-decimated closed copy of a mesh of more faces than this (where one can be made);
+          the parts are still judged against the mesh itself. 0: always the mesh itself.
+      max_evaluations:
+        type: integer
+        minimum: 1
+        default: 450
+        x-unit: "- (part evaluations)"
+        x-source: >
+          measured (one thread, the default search settings): a part evaluation (a tree search over cuts) costs
+          about 10 to 15 ms on meshes of up to a few thousand faces; Thingi10K's 49889 (56 faces) needs 1,211
+          and 61457 (96 faces) 3,359 (14 and 27 CPU-s), the default top plate 435 (6.7 CPU-s); 450, then 112 at
+          twice the threshold, keep one object's CoACD within about 8.5 CPU-s, of the 10 CPU-s budget for
+          decompose
+        description: >
+          Effort bound on CoACD, by count, never by clock: a run that would evaluate more parts than this is
+          stopped and run again at twice the threshold with a quarter as many; where that too is stopped, the
+          mesh's convex hull (judged by the bound like any parts). The record's coacd_runs lists the runs.
       surface_max_faces:
         type: integer
         minimum: 0
