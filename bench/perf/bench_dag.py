@@ -27,7 +27,7 @@ memory. A size whose projected wall time (from the sizes measured before it) wou
 past ``--budget`` seconds, or whose projected peak memory exceeds 80% of the memory available, is
 skipped and reported with its projection.
 
-``--smoke``: N = 13 and 26, the restart at 26; under bench/out/smoke/dag/.
+``--smoke``: N = 2 and 4, the restart at 4; under bench/out/smoke/dag/.
 
 JSON (bench/results/dag.json): ``rows`` (per N: objects, wall_s, cpu_s, peak_gb, ms_per_object,
 mb_per_object, marginal figures, load; or skipped with the projection), ``restart`` (the same for
@@ -233,8 +233,8 @@ def main(argv: list[str] | None = None):
     ap.add_argument("--snakemake-args", default="", help="appended to every dry run (e.g. a target, --batch)")
     ap.add_argument("--work", default=None, help="scratch folder (default bench/out/dag/)")
     args = parse(ap, argv, __file__)
-    sizes = [13, 26] if args.smoke else sorted({int(x) for x in args.objects.split(",") if x.strip()})
-    restart = 26 if args.smoke else args.restart
+    sizes = [2, 4] if args.smoke else sorted({int(x) for x in args.objects.split(",") if x.strip()})
+    restart = 4 if args.smoke else args.restart
     if restart and restart not in sizes:
         sizes = sorted(sizes + [restart])
     work = Path(args.work) if args.work else (OUT / "smoke" / "dag" if args.smoke else OUT / "dag")

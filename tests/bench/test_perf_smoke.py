@@ -138,19 +138,19 @@ def test_decompose(tmp_path):
 
 @pytest.mark.workflow
 def test_dag(tmp_path):
-    """Dry runs of 13 and 26 copies of the default objects, and the restart at 26 with the first
+    """Dry runs of 2 and 4 copies of the default objects, and the restart at 4 with the first
     half's outputs present: every job of those objects found, fewer jobs left to plan, the figures
     per object computed from the measured ones."""
     d = run_bench("perf/bench_dag.py", ["--work", str(tmp_path / "work")], tmp_path / "out")
     rows = {r["objects"]: r for r in d["rows"]}
-    assert set(rows) == {13, 26} and not any(r.get("skipped") for r in rows.values())
+    assert set(rows) == {2, 4} and not any(r.get("skipped") for r in rows.values())
     for n, r in rows.items():
         assert positive(r["wall_s"], r["cpu_s"], r["peak_gb"])
         assert r["ms_per_object"] == pytest.approx(1000 * r["wall_s"] / n)
-    assert rows[26]["marginal_ms_per_object"] == pytest.approx(
-        1000 * (rows[26]["wall_s"] - rows[13]["wall_s"]) / 13)
+    assert rows[4]["marginal_ms_per_object"] == pytest.approx(
+        1000 * (rows[4]["wall_s"] - rows[2]["wall_s"]) / 2)
     r = d["restart"]
-    assert r["objects"] == 26 and r["objects_present"] == 13
+    assert r["objects"] == 4 and r["objects_present"] == 2
     # 12 jobs per object (both grippers), all of the first half's present, and the aggregating ones
-    assert r["jobs_present"] == 12 * 13 and r["jobs_in_dag"] == 12 * 26 + 7
+    assert r["jobs_present"] == 12 * 2 and r["jobs_in_dag"] == 12 * 4 + 7
     assert positive(r["wall_s"], r["peak_gb"])

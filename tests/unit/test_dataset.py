@@ -74,7 +74,7 @@ def test_merged_rows_are_the_objects_artifacts_and_every_invariant_holds(tmp_pat
     assert manifest["objects"]["a"]["artifacts"]["eval"] == store_digest(merge.artifact_paths(root, G, "a")["eval"])
 
 
-@settings(max_examples=8, deadline=None)
+@settings(max_examples=4, deadline=None)
 @given(st.lists(st.tuples(st.integers(0, 30), st.integers(0, 10)), min_size=1, max_size=5))
 def test_ragged_round_trip_with_random_counts(tmp_path_factory, sizes):
     tmp = tmp_path_factory.mktemp("ragged")

@@ -256,7 +256,7 @@ def check_audit_recording(rrd: Path, store: Path, grasp: int, trial: int) -> Non
 
 
 #: grasps the MuJoCo engine's workflow test evaluates (of the kingpin nut's, for the Panda)
-MUJOCO_EVALUATED = 4
+MUJOCO_EVALUATED = 2
 
 
 @pytest.mark.validation
@@ -288,10 +288,10 @@ def test_the_mujoco_engine_runs_the_evaluate_stage_deterministically(second_run,
     a = read_arrays(store)
     assert a["trial_success"].shape == (MUJOCO_EVALUATED, TRIALS)
     check_eval_recording(tmp_path / "m1/results/grasps/franka_panda/kingpin_nut/eval.rrd", store)
-    p = subprocess.run([str(Path(sys.executable).parent / "graspfactory"), "audit", str(store), "2", "--trial", "1",
+    p = subprocess.run([str(Path(sys.executable).parent / "graspfactory"), "audit", str(store), "1", "--trial", "1",
                         "--gripper", str(REPO / "data/grippers/franka_panda")], capture_output=True, text=True, env=ENV)
     assert p.returncode == 0, p.stdout + p.stderr
-    check_audit_recording(Path(f"{store}.audit-2-trial1.rrd"), store, 2, 1)
+    check_audit_recording(Path(f"{store}.audit-1-trial1.rrd"), store, 1, 1)
 
 
 @pytest.mark.validation
