@@ -233,15 +233,16 @@ def test_coacd_is_stopped_by_a_count_of_its_evaluations_never_a_clock(params):
 
     comb = _comb(6)
     p = dict(params, convex_first=False)
-    free, n = run_coacd(comb, p, 5, p["threshold"], 10**6)
+    free, n = run_coacd([comb], p, 5, p["threshold"], 10**6)
     assert n > 4 and len(free) >= 4  # a spine and its teeth: several iterations' pools
-    same, m = run_coacd(comb, p, 5, p["threshold"], n)  # exactly its own count: not stopped
+    same, m = run_coacd([comb], p, 5, p["threshold"], n)  # exactly its own count: not stopped
     assert m == n and all(np.array_equal(a, b) for a, b in zip(free, same)) and len(free) == len(same)
-    stopped, k = run_coacd(comb, p, 5, p["threshold"], n - 1)
+    stopped, k = run_coacd([comb], p, 5, p["threshold"], n - 1)
     assert stopped is None and k < n
     runs = []
     parts = coacd_parts(comb, dict(p, max_evaluations=2), 5, runs)
     assert [r["stopped"] for r in runs] == [True, True] and [r["max_evaluations"] for r in runs] == [2, 1]
+    assert [r["bodies"] for r in runs] == [1, 1]
     assert runs[1]["threshold"] == 2 * p["threshold"]
     assert len(parts) == 1 and len(parts[0]) == len(comb.convex_hull.vertices)  # the hull
     _, record = hull_arrays(decompose(comb, dict(p, max_evaluations=2), 5, runs2 := []), comb, p, 5, "comb", runs2)
@@ -270,3 +271,21 @@ def test_a_decimation_that_pinches_the_surface_is_closed_again(config):
     assert copy is not None and is_closed_manifold(copy) and 4500 <= len(copy.faces) <= 5000
     d = _figures(*_both_ways(scan, copy, 20000, np.random.default_rng(0)), scan)
     assert d["p99_mm"] <= 1.0 and d["hausdorff_mm"] <= 3.0, d  # within the default bound
+
+
+def test_bodies_are_cut_one_by_one_and_a_cavity_keeps_its_body(params):
+    """Two overlapping solids are cut one by one, each into what it alone needs (CoACD on their
+    whole cuts the overlap too); a body with a cavity (a shell wound inward inside it) is cut whole."""
+    from graspfactory.physics.decompose import bodies_to_cut, coacd_parts
+
+    a = trimesh.creation.box((0.04, 0.01, 0.01))
+    b = trimesh.creation.box((0.01, 0.04, 0.01))  # a cross: two boxes through each other
+    cross = trimesh.util.concatenate([a, b])
+    assert [len(x.faces) for x in bodies_to_cut(cross)] == [12, 12]
+    runs = []
+    parts = coacd_parts(cross, dict(params, convex_first=False), 5, runs)
+    assert len(parts) == 2 and runs[0]["bodies"] == 2 and runs[0]["evaluations"] == 2  # each convex: kept whole
+    inner = trimesh.creation.box((0.01, 0.005, 0.005))
+    inner.invert()
+    hollow = trimesh.util.concatenate([trimesh.creation.box((0.03, 0.02, 0.02)), inner])
+    assert len(bodies_to_cut(hollow)) == 1

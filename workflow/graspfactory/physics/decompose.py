@@ -246,31 +246,36 @@ def coacd_input(mesh: trimesh.Trimesh, params: dict) -> trimesh.Trimesh:
 
 
 #: CoACD in a child process (its own OpenMP runtime on one thread, so that its CPU time is one
-#: thread's and its result cannot depend on the machine's cores), logging each iteration's
-#: waiting pool: the parts it is about to evaluate (cut, or keep as convex enough)
+#: thread's and its result cannot depend on the machine's cores), on each body in turn, logging
+#: each iteration's waiting pool: the parts it is about to evaluate (cut, or keep as convex enough)
 _COACD_CHILD = """
 import json, sys
 import numpy as np, coacd
 src, dst, kw = sys.argv[1], sys.argv[2], json.loads(sys.argv[3])
 m = np.load(src)
 coacd.set_log_level("info")
-parts = coacd.run_coacd(coacd.Mesh(m["vertices"], m["faces"]), **kw)
-sys.stdout.flush()
-v = [np.asarray(p[0], dtype=np.float64) for p in parts]
-np.savez(dst, vertices=np.concatenate(v) if v else np.zeros((0, 3)), ends=np.cumsum([len(p) for p in v], dtype=np.int64))
+v, body = [], []
+for i in range(int(m["bodies"])):
+    for p in coacd.run_coacd(coacd.Mesh(m[f"vertices{i}"], m[f"faces{i}"]), **kw):
+        v.append(np.asarray(p[0], dtype=np.float64))
+        body.append(i)
+    sys.stdout.flush()
+np.savez(dst, vertices=np.concatenate(v) if v else np.zeros((0, 3)), ends=np.cumsum([len(p) for p in v], dtype=np.int64),
+         body=np.asarray(body, dtype=np.int64))
 """
 _POOL = re.compile(r"waiting pool: (\d+)")
 
 
-def run_coacd(mesh: trimesh.Trimesh, params: dict, seed: int, threshold: float,
+def run_coacd(bodies: list[trimesh.Trimesh], params: dict, seed: int, threshold: float,
               max_evaluations: int) -> tuple[list[np.ndarray] | None, int]:
-    """CoACD's parts of ``mesh`` (vertex arrays) at ``threshold``, run in a child process on one
-    thread (:data:`_COACD_CHILD`), and how many part evaluations it made; None for the parts
-    where it would make more than ``max_evaluations``: it is stopped at the iteration that would
-    pass them. CoACD's time follows its evaluations (each a tree search over cuts: about 10 ms at
-    the default search settings on this project's machine; Thingi10K's 49889, 56 faces, needs
-    1,211 of them), and the stop depends on their count alone, never on a clock, so the parts
-    are the same bytes on any machine."""
+    """CoACD's parts of each of ``bodies`` (vertex arrays, in the bodies' order) at
+    ``threshold``, run in a child process on one thread (:data:`_COACD_CHILD`), and how many part
+    evaluations it made in all; None for the parts where it would make more than
+    ``max_evaluations``: it is stopped at the iteration that would pass them. CoACD's time follows
+    its evaluations (each a tree search over cuts: 10 to 40 ms at the default search settings on
+    this project's machine, more on a part of many faces; Thingi10K's 49889, 56 faces, needs 1,211
+    of them), and the stop depends on their count alone, never on a clock, so the parts are the
+    same bytes on any machine."""
     kw = {"threshold": float(threshold), "max_convex_hull": params["max_convex_hull"] if params["merge"] == "coacd" else -1,
           "preprocess_mode": params["preprocess_mode"], "preprocess_resolution": params["preprocess_resolution"],
           "resolution": params["resolution"], "mcts_iterations": params["mcts_iterations"],
@@ -279,7 +284,11 @@ def run_coacd(mesh: trimesh.Trimesh, params: dict, seed: int, threshold: float,
           "seed": int(seed)}
     with tempfile.TemporaryDirectory(prefix="graspfactory-coacd-") as tmp:
         src, dst = Path(tmp) / "mesh.npz", Path(tmp) / "parts.npz"
-        np.savez(src, vertices=np.asarray(mesh.vertices, dtype=np.float64), faces=np.asarray(mesh.faces, dtype=np.int64))
+        arrays = {"bodies": len(bodies)}
+        for i, b in enumerate(bodies):
+            arrays[f"vertices{i}"] = np.asarray(b.vertices, dtype=np.float64)
+            arrays[f"faces{i}"] = np.asarray(b.faces, dtype=np.int64)
+        np.savez(src, **arrays)
         env = dict(os.environ, OMP_NUM_THREADS="1")
         proc = subprocess.Popen([sys.executable, "-c", _COACD_CHILD, str(src), str(dst), json.dumps(kw)],
                                 stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True, env=env)
@@ -303,22 +312,37 @@ def run_coacd(mesh: trimesh.Trimesh, params: dict, seed: int, threshold: float,
         return (np.split(v, ends[:-1]) if len(ends) else []), evaluations
 
 
+def bodies_to_cut(mesh: trimesh.Trimesh) -> list[trimesh.Trimesh]:
+    """The closed bodies CoACD cuts one by one: each body of a mesh of several (CoACD on the whole
+    cuts the overlaps of solids that the union makes anyway: the ABC part's three overlapping solids
+    took 11.5 CPU-s whole, 291 evaluations, and 1.9 body by body, 61, their parts' 99th percentile
+    distance 9.8 and 1.9 mm), or the mesh itself where it has one body or a cavity (a body wound
+    inward inside another, which is no solid on its own)."""
+    if mesh.body_count < 2:
+        return [mesh]
+    bodies = mesh.split(only_watertight=False)
+    if any(float(b.volume) <= 0 for b in bodies):
+        return [mesh]
+    return list(bodies)
+
+
 def coacd_parts(mesh: trimesh.Trimesh, params: dict, seed: int, runs: list | None = None) -> list[np.ndarray]:
-    """CoACD's parts of ``mesh`` (:func:`coacd_input`), within an effort bound: at the config's
-    threshold with at most ``max_evaluations`` part evaluations; where that would take more, at
-    twice the threshold (fewer cuts) with at most a quarter as many; where that too would, the
-    mesh's convex hull, which the bound then judges like any parts. Each run (threshold, evaluations,
-    whether it was stopped) is appended to ``runs``."""
-    cut = coacd_input(mesh, params)
+    """CoACD's parts of ``mesh`` (:func:`coacd_input`), body by body (:func:`bodies_to_cut`; CoACD
+    keeps a body that is convex enough whole, in one evaluation), within an effort bound: at the
+    config's threshold with at most ``max_evaluations`` part evaluations in all; where that would
+    take more, at twice the threshold (fewer cuts) with at most a quarter as many; where that too
+    would, each body's convex hull, which the bound then judges like any parts. Each run
+    (threshold, evaluations, whether it was stopped) is appended to ``runs``."""
+    cut = bodies_to_cut(coacd_input(mesh, params))
     cap = int(params["max_evaluations"])
     for threshold, limit in ((params["threshold"], cap), (2.0 * params["threshold"], max(cap // 4, 1))):
         parts, n = run_coacd(cut, params, seed, threshold, limit)
         if runs is not None:
-            runs.append({"threshold": float(threshold), "evaluations": n, "max_evaluations": limit,
+            runs.append({"threshold": float(threshold), "bodies": len(cut), "evaluations": n, "max_evaluations": limit,
                          "stopped": parts is None})
         if parts is not None:
             return parts
-    return [np.asarray(mesh.convex_hull.vertices, dtype=np.float64)]
+    return [np.asarray(b.convex_hull.vertices, dtype=np.float64) for b in cut]
 
 
 def decompose(mesh: trimesh.Trimesh, params: dict, seed: int, runs: list | None = None) -> list[np.ndarray]:
