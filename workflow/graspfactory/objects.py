@@ -20,6 +20,8 @@ if TYPE_CHECKING:  # trimesh is imported where a mesh is read, not to read a man
     import trimesh
 
 MANIFEST_COLUMNS = ("object_id", "path", "sha256", "units", "source", "license")
+# The schema's optional ``class`` column (the object's class, on into the dataset's objects/class)
+# is not among the columns ``graspfactory manifest`` writes.
 MESH_SUFFIXES = {".obj", ".stl", ".ply", ".off", ".glb", ".gltf", ".step", ".stp"}
 #: Formats whose coordinates are in metres after loading (STEP declares its unit and is
 #: converted to metres by cascadio; glTF is metres by specification).
@@ -42,6 +44,7 @@ class ObjectEntry:
     units: str
     source: str = ""
     license: str = ""
+    object_class: str = ""  # the manifest's optional ``class`` column ("" for none)
 
     def scale(self) -> float:
         """Metres per file unit."""
@@ -81,7 +84,8 @@ def read_manifest(path: str | os.PathLike) -> list[ObjectEntry]:
             raise ValueError(f"{path} line {i}: duplicate object_id {row['object_id']!r}")
         seen.add(row["object_id"])
         entries.append(ObjectEntry(row["object_id"], (base / row["path"]).resolve(), row["sha256"],
-                                   row["units"], row.get("source", ""), row.get("license", "")))
+                                   row["units"], row.get("source", ""), row.get("license", ""),
+                                   row.get("class", "")))
     return entries
 
 

@@ -22,6 +22,8 @@ STAGE_IDS = {
     "split": 8,
     "stats": 9,
     "training": 10,
+    "acronym_sdf": 11,
+    "benchmark": 12,
 }
 
 

@@ -18,30 +18,71 @@ spec gives ``gripper_from_acronym`` (identity for the Panda), so
 import. ACRONYM's object frame is the mesh scaled to metres by ``object/scale``, which is our
 object frame (import scales and never re-centres).
 
-Import reads ACRONYM files (``object/file`` relative to the folder above ``grasps/``) into a
-dataset store of our layout: every grasp evaluated, labelled by ``object_in_gripper``; failures
-have no reason (``failed_unspecified``); the other ``qualities/flex/*`` figures are kept in
-``grasps/source_quality/*`` and written back on export, so import then export gives the same file
-contents for transforms and labels.
+The ``classes`` layout is the one SE(3)-DiffusionFields (Urain et al. 2023,
+robotgradient/grasp_diffusion) reads: ``grasps/<Class>/<stem>.h5``, ``meshes/<Class>/<stem>.obj``
+(``object/file``, whose second component is the class) and ``sdf/<Class>/<stem>.json``, a pickle of
+points sampled around the mesh with their signed distance (:func:`se3dif_sdf`). Its reader cuts the
+mesh's file name at the first '.', so the stem is the object id with '.' turned into '_'. Only the
+train and val objects go by default (SE(3)-DiF splits what it reads again, at random), and only
+objects with both a successful and a failed grasp (``AcronymAndSDFDataset`` draws from both).
+
+Import reads ACRONYM files (``object/file`` relative to the folder above ``grasps/``, in either
+layout) into a dataset store of our layout: every grasp evaluated, labelled by
+``object_in_gripper``; failures have no reason (``failed_unspecified``); the other
+``qualities/flex/*`` figures are kept in ``grasps/source_quality/*`` and written back on export, so
+import then export gives the same file contents for transforms and labels. The class is the
+second component of ``object/file`` (``meshes/Mug/...``), where it has one.
 """
 
 from __future__ import annotations
 
+import io
+import logging
 import os
+import pickle
+import re
+from collections.abc import Sequence
 from pathlib import Path
 from typing import Any
 
 import numpy as np
 
-from .. import __version__
+from .. import __version__, seeds
+from ..errors import InputError
 from ..grippers import Gripper, load_gripper
 from ..store import file_sha256, lib_versions, partial_path
-from .layout import NOT_EVALUATED, QUALITY_UNITS, UNSPECIFIED, Field
-from .load import Dataset
+from .layout import NOT_EVALUATED, QUALITY_UNITS, SPLITS, UNSPECIFIED, Field
+from .load import Dataset, ObjectData
 from .merge import ObjectRows, read_split_table, write_dataset
+from .training import sample_surface
+
+log = logging.getLogger(__name__)
 
 FLEX = "grasps/qualities/flex"
 GF = "grasps/qualities/graspfactory"
+
+LAYOUTS = ("flat", "classes")
+#: The class of the objects that have none (``objects/class`` empty), in the ``classes`` layout.
+DEFAULT_CLASS = "GraspFactory"
+#: The splits the ``classes`` layout exports unless told: SE(3)-DiF splits the files it finds again,
+#: at random (its PointcloudAcronymAndSDFDataset) or by file name (AcronymAndSDFDataset), so a test
+#: object exported would be trained on.
+CLASSES_SPLITS = ("train", "val")
+#: A class folder's name (the manifest schema's pattern): one path component, nothing a glob reads.
+CLASS_PATTERN = re.compile(r"^[A-Za-z0-9][A-Za-z0-9_.-]*$")
+
+#: SE(3)-DiF's SDF points, as its scripts/create_data/generate_mesh_sdf.py makes them with
+#: sample_sdf_near_surface of TheCamusean/mesh_to_sdf (mesh_to_sdf/surface_point_cloud.py): points
+#: of the surface cloud offset by Gaussian noise of these standard deviations, in units of the
+#: mesh's bounding-box diagonal (the mesh it samples is scaled to a diagonal of 1), one equal
+#: share each. The widest reaches far from the part (that fork samples nothing uniformly).
+SDF_SHELLS = (5.0, 0.45, 0.055, 0.0055)
+#: Query points per object: generate_mesh_sdf.py asks for 200,000 (the fork returns 1.84 times that).
+SDF_POINTS = 200_000
+#: Points of ``pcl``, the surface cloud: the fork's sample_point_count.
+PCL_POINTS = 100_000
+#: The pickle protocol of the SDF files: the highest Python 3.7 reads (SE(3)-DiF's environment.yml).
+SDF_PICKLE_PROTOCOL = 4
 
 
 def acronym_frame(gripper: Gripper) -> tuple[str, np.ndarray]:
@@ -67,8 +108,21 @@ def _dset(f, name: str, data, **kw) -> None:
 
 
 def export_acronym(dataset: str | os.PathLike, out: str | os.PathLike, gripper_dir: str | os.PathLike,
-                   objects: list[str] | None = None, all_grasps: bool = False) -> list[Path]:
-    """Write one ACRONYM file (and mesh) per object of ``dataset``; returns the files written."""
+                   objects: list[str] | None = None, all_grasps: bool = False, layout: str = "flat",
+                   splits: Sequence[str] | None = None, sdf_points: int | None = None,
+                   pcl_points: int | None = None) -> list[Path]:
+    """Write one ACRONYM file (and mesh) per object of ``dataset``; returns the grasp files written.
+
+    Parameters
+    ----------
+    objects : only these objects (default: every object of ``splits``).
+    all_grasps : also the collision-free grasps that were not simulated (labelled 0).
+    layout : ``flat`` (``grasps/<id>.h5``, ``meshes/<id>.obj``) or ``classes`` (SE(3)-DiF's:
+        ``grasps/<Class>/``, ``meshes/<Class>/``, ``sdf/<Class>/<stem>.json``; see the module).
+    splits : the splits exported (default: all for ``flat``, train and val for ``classes``).
+    sdf_points, pcl_points : the SDF files' query points and surface points (``classes``; default
+        :data:`SDF_POINTS`, :data:`PCL_POINTS`).
+    """
     import h5py
     import trimesh
 
@@ -76,26 +130,68 @@ def export_acronym(dataset: str | os.PathLike, out: str | os.PathLike, gripper_d
     gripper = load_gripper(gripper_dir)
     if ds.gripper and ds.gripper != gripper.name:
         raise ValueError(f"acronym-export: {dataset} holds {ds.gripper} grasps, not {gripper.name}")
+    if layout not in LAYOUTS:
+        raise InputError(f"acronym-export: layout {layout!r}: one of {', '.join(LAYOUTS)}")
+    splits = tuple(splits) if splits is not None else (SPLITS if layout == "flat" else CLASSES_SPLITS)
+    if not splits or not set(splits) <= set(SPLITS):
+        raise InputError(f"acronym-export: splits {list(splits)}: some of {', '.join(SPLITS)}")
+    sdf_points = SDF_POINTS if sdf_points is None else int(sdf_points)
+    pcl_points = PCL_POINTS if pcl_points is None else int(pcl_points)
+    if layout == "classes" and (sdf_points < len(SDF_SHELLS) or pcl_points < 1):
+        raise InputError(f"acronym-export: --sdf-points {sdf_points} and --pcl-points {pcl_points}: "
+                         f"at least {len(SDF_SHELLS)} and 1")
+    split_of = dict(zip(ds.object_ids, (str(x) for x in ds.objects["split"])))
+    for oid in objects or ():
+        if oid not in ds:
+            raise InputError(f"acronym-export: no object {oid!r} in {dataset}")
+        if split_of[oid] not in splits:
+            raise InputError(f"acronym-export: object {oid!r} is in the {split_of[oid]} split, which is not "
+                             f"exported ({', '.join(splits)}); name its split too")
+    ids = list(objects) if objects else [o for o in ds.object_ids if split_of[o] in splits]
     gtype, T = acronym_frame(gripper)
     out = Path(out)
-    (out / "grasps").mkdir(parents=True, exist_ok=True)
-    (out / "meshes").mkdir(parents=True, exist_ok=True)
+    if layout == "flat":
+        (out / "grasps").mkdir(parents=True, exist_ok=True)
+        (out / "meshes").mkdir(parents=True, exist_ok=True)
+    config_seed = int((ds.meta.get("config") or {}).get("seed", 0))
+    names = {}  # (class, stem) -> object id, in the classes layout
     written = []
-    for oid in objects or ds.object_ids:
-        if oid not in ds:
-            raise KeyError(f"acronym-export: no object {oid!r} in {dataset}")
+    for oid in ids:
         o = ds.object(oid)
         sel = np.ones(len(o.poses), bool) if all_grasps else o.evaluated
+        if layout == "flat":
+            mesh_rel, h5_rel = f"meshes/{oid}.obj", f"grasps/{oid}.h5"
+        else:
+            cls, stem = _class_and_stem(o)
+            if (cls, stem) in names:
+                raise InputError(f"acronym-export: objects {names[cls, stem]!r} and {oid!r} both export as "
+                                 f"{cls}/{stem} (SE(3)-DiF's reader cuts file names at '.'): rename one")
+            names[cls, stem] = oid
+            labels = o.success[sel]
+            if labels.all() or not labels.any():
+                # AcronymAndSDFDataset draws from both the successful and the failed grasps
+                log.warning("acronym-export: object %r left out: %s", oid,
+                            f"all {len(labels)} of its exported grasps succeed" if labels.all() and len(labels) else
+                            f"none of its {len(labels)} exported grasps succeeds")
+                continue
+            mesh_rel, h5_rel = f"meshes/{cls}/{stem}.obj", f"grasps/{cls}/{stem}.h5"
+            for d in ("grasps", "meshes", "sdf"):
+                (out / d / cls).mkdir(parents=True, exist_ok=True)
         mesh = o.mesh()
-        mesh_rel = f"meshes/{oid}.obj"
         obj_tmp = partial_path(out / mesh_rel)
         obj_tmp.write_text(trimesh.exchange.obj.export_obj(mesh, include_normals=False, include_texture=False))
         os.replace(obj_tmp, out / mesh_rel)
+        if layout == "classes":
+            sdf = se3dif_sdf(mesh, sdf_points, pcl_points, seeds.rng_for(config_seed, oid, "acronym_sdf"), oid)
+            path = out / "sdf" / cls / f"{stem}.json"
+            tmp = partial_path(path)
+            tmp.write_bytes(portable_pickle(sdf))
+            os.replace(tmp, path)
         mass, volume = float(o.info["mass"]), float(o.info["volume"] or mesh.volume)
         density = mass / volume if volume > 0 else 0.0
         m = mesh.copy()
         m.density = density
-        path = out / "grasps" / f"{oid}.h5"
+        path = out / h5_rel
         tmp = partial_path(path)
         with h5py.File(tmp, "w", track_order=True) as f:
             _dset(f, "grasps/transforms", o.poses[sel] @ T)
@@ -130,9 +226,95 @@ def export_acronym(dataset: str | os.PathLike, out: str | os.PathLike, gripper_d
     return written
 
 
+def _class_and_stem(o: ObjectData) -> tuple[str, str]:
+    """The object's class folder and file stem in the ``classes`` layout."""
+    cls = str(o.info.get("class") or "") or DEFAULT_CLASS
+    if not CLASS_PATTERN.match(cls):
+        raise InputError(f"acronym-export: object {o.object_id!r}: class {cls!r} is not a folder name "
+                         "(letters, digits, '_', '.', '-')")
+    return cls, o.object_id.replace(".", "_")
+
+
+def se3dif_sdf(mesh, n_points: int, n_pcl: int, rng: np.random.Generator, object_id: str = "?") -> dict[str, Any]:
+    """The SDF file SE(3)-DiF's ``AcronymAndSDFDataset`` reads, for a mesh in its file's frame.
+
+    Its frame is the mesh scaled to a bounding-box diagonal of 1 and centred on the surface's
+    centroid (``generate_mesh_sdf.py``): a point ``x`` of it is ``(x + loc) * scale`` in the mesh's
+    frame (metres here; the reader multiplies by ``object/scale`` too, 1 in our files).
+
+    Returns
+    -------
+    dict with
+        loc : (3,) float64, the surface's area-weighted centroid in units of ``scale``.
+        scale : float, the mesh's bounding-box diagonal (m).
+        xyz : (n_points, 3) float32, query points (:data:`SDF_SHELLS` around surface points).
+        sdf : (n_points,) float32, their signed distance to the surface in units of ``scale``:
+            negative inside (the winding number above 1/2), positive outside.
+        grad_sdf : (n_points, 3) float32, its gradient: the unit vector from the closest surface
+            point, outward (the closest face's normal on the surface itself).
+        pcl : (n_pcl, 3) float32, points uniform on the surface.
+    """
+    import point_cloud_utils as pcu
+
+    v = np.ascontiguousarray(mesh.vertices, np.float64)
+    f = np.ascontiguousarray(mesh.faces, np.int32)
+    scale = float(np.linalg.norm(mesh.extents)) if len(f) else 0.0  # trimesh's Trimesh.scale
+    if not scale > 0 or not mesh.area > 0:
+        raise InputError(f"acronym-export: object {object_id!r}: its mesh has no area, so no SDF")
+    loc = np.asarray(mesh.centroid, np.float64) / scale
+    surface = sample_surface(v, f, n_pcl, rng)
+    per_shell = n_points // len(SDF_SHELLS)
+    counts = [per_shell] * len(SDF_SHELLS)
+    counts[-1] += n_points - per_shell * len(SDF_SHELLS)
+    query = np.concatenate([surface[rng.integers(0, n_pcl, n)] + rng.normal(0.0, sigma * scale, (n, 3))
+                            for sigma, n in zip(SDF_SHELLS, counts)])
+    xyz = (query / scale - loc).astype(np.float32)
+    p = (xyz.astype(np.float64) + loc) * scale  # the stored point, in metres: its distance is the one stored
+    dist, fid, bc = pcu.closest_points_on_mesh(p, v, f)
+    fid, bc = np.asarray(fid).reshape(-1), np.asarray(bc).reshape(-1, 3)
+    closest = np.einsum("ij,ijk->ik", bc, v[f[fid]])
+    inside = np.asarray(pcu.triangle_soup_fast_winding_number(v, f, p)).reshape(-1) > 0.5
+    sign = np.where(inside, -1.0, 1.0)
+    offset = p - closest
+    dist = np.linalg.norm(offset, axis=1)
+    on_surface = dist <= 1e-12 * scale
+    grad = sign[:, None] * offset / np.where(on_surface, 1.0, dist)[:, None]
+    grad[on_surface] = np.asarray(mesh.face_normals)[fid[on_surface]]
+    return {"loc": loc, "scale": scale, "xyz": xyz, "sdf": (sign * dist / scale).astype(np.float32),
+            "grad_sdf": grad.astype(np.float32), "pcl": (surface / scale - loc).astype(np.float32)}
+
+
+class _PortablePickler(pickle.Pickler):
+    """Arrays as ``numpy.ndarray(shape, dtype, bytearray)``: NumPy 2 pickles its arrays through
+    ``numpy._core``, which NumPy 1 (SE(3)-DiF pins 1.21.6) cannot import."""
+
+    def reducer_override(self, obj):
+        if isinstance(obj, np.ndarray):
+            a = np.ascontiguousarray(obj)
+            return np.ndarray, (a.shape, a.dtype.str, bytearray(a.tobytes()))
+        return NotImplemented
+
+
+def portable_pickle(obj: Any) -> bytes:
+    """``obj`` pickled at :data:`SDF_PICKLE_PROTOCOL`, its arrays readable by NumPy 1 and 2; the same
+    bytes for the same values."""
+    buf = io.BytesIO()
+    _PortablePickler(buf, protocol=SDF_PICKLE_PROTOCOL).dump(obj)
+    return buf.getvalue()
+
+
 def _read_str(v) -> str:
     v = v[()]
     return v.decode() if isinstance(v, bytes) else str(v)
+
+
+def _acronym_root(path: Path) -> Path:
+    """The folder ``object/file`` is relative to: the one above ``grasps/`` (``grasps/<file>.h5`` or,
+    in SE(3)-DiF's layout, ``grasps/<Class>/<file>.h5``), else the file's folder's parent."""
+    for folder in (path.parent, path.parent.parent):
+        if folder.name == "grasps":
+            return folder.parent
+    return path.parent.parent
 
 
 def read_acronym_object(path: str | os.PathLike, gripper: Gripper, flex_keys: list[str]) -> ObjectRows:
@@ -157,9 +339,12 @@ def read_acronym_object(path: str | os.PathLike, gripper: Gripper, flex_keys: li
         # a file we exported carries our robust label beside FleX's key: keep it
         ours = {k: f[f"{GF}/{k}"][()] for k in ("success_probability", "trials", "nominal_success", "nominal_failure")
                 if f"{GF}/{k}" in f}
-    mesh_path = path.parent.parent / rel
+    root = _acronym_root(path)
+    mesh_path = root / rel
     if not mesh_path.exists():
-        raise FileNotFoundError(f"acronym-import {path.name}: mesh {rel!r} not found under {path.parent.parent}")
+        raise FileNotFoundError(f"acronym-import {path.name}: mesh {rel!r} not found under {root}")
+    parts = rel.split("/")
+    object_class = parts[1] if len(parts) > 2 and CLASS_PATTERN.match(parts[1]) else ""  # meshes/<Class>/...
     mesh, _ = load_mesh_file(mesh_path, scale, path.stem)
     n = len(acr)
     poses = acr @ _inverse(T)
@@ -194,6 +379,7 @@ def read_acronym_object(path: str | os.PathLike, gripper: Gripper, flex_keys: li
         "successes": int(success.sum()),
         # FleX's label, on the mesh ACRONYM simulated: not ours to judge
         "simulated_as": "acronym", "parts_p99_mm": np.nan, "parts_max_mm": np.nan, "flagged": False,
+        "class": object_class,
     }
     return ObjectRows(path.stem, info, g, {"import": file_sha256(path)},
                       {f"grasps/source_quality/{k}": v for k, v in extra.items()})

@@ -89,6 +89,7 @@ MESH_FIELDS: dict[str, Field] = {
 OBJECT_FIELDS: dict[str, Field] = {
     "object_id": Field(str, (), ("object",)),
     "split": Field(str, (), ("object",), None, "train, val or test"),
+    "class": Field(str, (), ("object",), None, "the object's class: the manifest's class column (empty where none)"),
     "mass": Field("float64", (), ("object",), "kg"),
     "friction": Field("float64", (), ("object",), None, "Coulomb coefficient used in simulation"),
     "center_mass": Field("float64", (3,), ("object", "xyz"), "m"),
@@ -116,11 +117,13 @@ OBJECT_FIELDS: dict[str, Field] = {
     "rows_sha256": Field(str, (), ("object",), None, "sha256 of this object's rows (see dataset.merge)"),
 }
 
-#: Per-grasp fields added to the layout after datasets were made with it, and what a dataset
-#: without one reads as (``load.Dataset``), so that one made before still opens and ``diff``
-#: compares it: ``grasps/flagged`` did not exist before the surface bound, when no label was
-#: flagged.
-ADDED_LATER: dict[str, object] = {"grasps/flagged": False}
+#: Fields added to the layout after datasets were made with it, and what a dataset without one
+#: reads as (``load.Dataset``), so that one made before still opens and ``diff`` compares it:
+#: ``grasps/flagged`` did not exist before the surface bound, when no label was flagged;
+#: ``objects/class`` not before the manifest's class column, when no object had a class (an
+#: object's rows digest leaves the class out where it is this default, so that digests made
+#: before still match).
+ADDED_LATER: dict[str, object] = {"grasps/flagged": False, "objects/class": ""}
 
 #: The per-object artifacts whose sha256 the dataset records (objects/artifact_sha256 columns).
 ARTIFACTS = ("import", "repair", "decimate", "candidates", "collision_free", "clusters", "eval")

@@ -83,6 +83,11 @@ class Dataset:
         self.gripper: str = self.meta.get("gripper") or ""
         self.ends = {e: np.asarray(self._g[f"meta/{e}"][...], np.int64) for e in RAGGED}
         self._objects = {k: np.asarray(a[...]) for k, a in self._g["objects"].arrays()}
+        for name, default in ADDED_LATER.items():  # an object field added to the layout later
+            group, key = name.split("/", 1)
+            if group == "objects" and key not in self._objects:
+                self._objects[key] = np.full(len(self._objects["object_id"]), default,
+                                             self._objects["object_id"].dtype if isinstance(default, str) else None)
         self._artifact_names = list(self._g["objects/artifact_sha256"].attrs.get("artifacts", []))
         self.object_ids: list[str] = [str(s) for s in self._objects["object_id"]]
         self._index = {o: i for i, o in enumerate(self.object_ids)}

@@ -25,8 +25,8 @@ import numpy as np
 
 from .. import __version__
 from ..store import FlatWriter, jsonable, lib_versions, partial_path, read_arrays, read_meta, store_digest
-from .layout import (ARTIFACTS, FAILURE_VALUES, NOT_EVALUATED, OBJECT_FIELDS, QUALITY_UNITS, RAGGED, SPLITS,
-                     Field)
+from .layout import (ADDED_LATER, ARTIFACTS, FAILURE_VALUES, NOT_EVALUATED, OBJECT_FIELDS, QUALITY_UNITS, RAGGED,
+                     SPLITS, Field)
 
 MANIFEST_FORMAT = "graspfactory-dataset-manifest/1"
 
@@ -36,7 +36,7 @@ class ObjectRows:
     """One object's part of the dataset."""
 
     object_id: str
-    info: dict[str, Any]                  # objects/* values (not object_id, split, rows_sha256)
+    info: dict[str, Any]                  # objects/* values (not object_id, split, rows_sha256; class optional)
     ragged: dict[str, np.ndarray]         # array path (grasps/..., negatives/..., mesh/...) -> rows
     artifacts: dict[str, str] = field(default_factory=dict)  # artifact name -> sha256
     extra: dict[str, np.ndarray] = field(default_factory=dict)  # grasps/source_quality/* (imports)
@@ -51,8 +51,19 @@ class ObjectRows:
             a = np.ascontiguousarray(self.ragged.get(name, self.extra.get(name)))
             h.update(f"{name}|{a.dtype.str}|{a.shape}|".encode())
             h.update(a.tobytes())
-        h.update(json.dumps(jsonable(self.info), sort_keys=True).encode())
+        # a field added to the layout later, at its default, is left out: digests made before it still match
+        info = {k: v for k, v in self.info.items() if not _is_added_later_default(f"objects/{k}", v)}
+        h.update(json.dumps(jsonable(info), sort_keys=True).encode())
         return h.hexdigest()
+
+
+def _is_added_later_default(name: str, value: Any) -> bool:
+    return name in ADDED_LATER and isinstance(value, type(ADDED_LATER[name])) and value == ADDED_LATER[name]
+
+
+def object_value(info: dict[str, Any], key: str) -> Any:
+    """``objects/<key>`` of an object's info: a field added to the layout later reads as its default."""
+    return info[key] if key in info else ADDED_LATER.get(f"objects/{key}")
 
 
 def artifact_paths(results: str | os.PathLike, gripper: str, object_id: str) -> dict[str, Path]:
@@ -77,8 +88,8 @@ def object_status(paths: dict[str, Path]) -> dict[str, Any]:
 
 
 def gather_object(object_id: str, paths: dict[str, Path], negatives: bool = True,
-                  mesh_ref: str | None = None) -> ObjectRows:
-    """Read one object's artifacts into its dataset rows."""
+                  mesh_ref: str | None = None, object_class: str = "") -> ObjectRows:
+    """Read one object's artifacts into its dataset rows (``object_class``: the manifest's class)."""
     imp, rep = read_meta(paths["import"])["record"], read_meta(paths["repair"])["record"]
     ev_meta = read_meta(paths["eval"])
     cand_meta = read_meta(paths["candidates"])["record"]
@@ -164,6 +175,7 @@ def gather_object(object_id: str, paths: dict[str, Path], negatives: bool = True
         "parts_p99_mm": float(rec.get("parts_surface_mm", {}).get("p99_mm", np.nan)),
         "parts_max_mm": float(rec.get("parts_surface_mm", {}).get("hausdorff_mm", np.nan)),
         "flagged": flagged,
+        "class": object_class,
     }
     digests = {a: store_digest(p) for a, p in paths.items()}
     return ObjectRows(object_id, info, g, digests)
@@ -233,7 +245,7 @@ def write_dataset(out: str | os.PathLike, entries: list[tuple[str, dict[str, int
             for name in (extra_fields or {}):
                 w.append(name, r.extra[name])
             for k in OBJECT_FIELDS:
-                table[k].append({"object_id": oid, "split": splits[oid], "rows_sha256": digest}.get(k, r.info.get(k)))
+                table[k].append({"object_id": oid, "split": splits[oid], "rows_sha256": digest}.get(k, object_value(r.info, k)))
             artifacts.append([r.artifacts.get(a, "") for a in ARTIFACTS])
             summary[oid] = {"split": splits[oid], "grasps": counts["object_ends"], "negatives": counts["negative_ends"],
                             "evaluated": int(r.info["evaluated"]), "successes": int(r.info["successes"]),
@@ -269,17 +281,18 @@ def _field_attrs(name: str, f: Field) -> dict[str, Any]:
 
 
 def _gather_task(args):
-    oid, paths, negatives, ref = args
+    oid, paths, negatives, ref, cls = args
     try:
-        return gather_object(oid, paths, negatives, ref)
+        return gather_object(oid, paths, negatives, ref, cls)
     except Exception as e:  # noqa: BLE001 -- name the object, keep the traceback's message
         raise RuntimeError(f"merge: object {oid!r}: {type(e).__name__}: {e}") from None
 
 
 def merge(results: str | os.PathLike, gripper: str, object_ids: list[str], split_table: str | os.PathLike,
           out: str | os.PathLike, manifest_out: str | os.PathLike, params: dict, config: dict | None = None,
-          workers: int = 1) -> dict[str, Any]:
-    """Merge one gripper's per-object artifacts (the path grammar under ``results``) into ``out``."""
+          workers: int = 1, classes: dict[str, str] | None = None) -> dict[str, Any]:
+    """Merge one gripper's per-object artifacts (the path grammar under ``results``) into ``out``;
+    ``classes``: object_id -> the manifest's class column (``objects/class``; empty for none)."""
     results = Path(results)
     splits = read_split_table(split_table)
     entries, rejected, paths = [], {}, {}
@@ -292,8 +305,8 @@ def merge(results: str | os.PathLike, gripper: str, object_ids: list[str], split
         else:
             rejected[oid] = {"rejected_by": st["rejected_by"], "reason": st["reason"],
                              "artifacts": {a: store_digest(q) for a, q in p.items() if q.exists()}}
-    tasks = [(oid, paths[oid], params["collision_negatives"], f"{results.name}/objects/{oid}/repair.zarr")
-             for oid, _ in entries]
+    tasks = [(oid, paths[oid], params["collision_negatives"], f"{results.name}/objects/{oid}/repair.zarr",
+              (classes or {}).get(oid, "")) for oid, _ in entries]
     record = {"objects": len(entries), "grasps": sum(c["object_ends"] for _, c in entries),
               "negatives": sum(c["negative_ends"] for _, c in entries),
               "rejected": [{"object_id": k, **{x: v[x] for x in ("rejected_by", "reason")}} for k, v in rejected.items()]}

@@ -1,8 +1,9 @@
 """Synthetic per-object artifacts, for the dataset's tests and benchmarks only.
 
 Writes, for one (gripper, object), the seven stores the merge reads, in the stages' layout and with
-their provenance fields, but with random content: a small icosphere as the repaired mesh, random
-rigid poses, random cluster labels and labels for up to ``evaluated`` representatives. Only the
+their provenance fields: :func:`write_object` with random content (a small icosphere as the
+repaired mesh, random rigid poses, random cluster labels and labels for up to ``evaluated``
+representatives), :func:`write_given_object` with a mesh, poses and labels a test chose. Only the
 arrays the merge reads are written. Nothing in the workflow uses this module.
 """
 
@@ -92,4 +93,53 @@ def write_object(results: str | os.PathLike, gripper: str, object_id: str, n_gra
     ev.update({q: Array(rng.random(e), ("grasp",), u) for q, u in QUALITY_UNITS.items()})
     write_store(p["eval"], ev, meta("evaluate", {"mass_kg": 0.2, "friction": 1.0, "center_mass": [0.0, 0.0, 0.0],
                                                  "evaluated": e, "successes": int(success.sum())}))
+    return p
+
+
+def write_given_object(results: str | os.PathLike, gripper: str, object_id: str, mesh, poses: np.ndarray,
+                       widths: np.ndarray, success: np.ndarray, mass: float = 0.2) -> dict[str, Path]:
+    """Write one object's artifacts with the content given: ``mesh`` (m) as the repaired mesh,
+    ``poses`` (n, 4, 4) ``object_from_gripper`` at openings ``widths`` (n,) as the collision-free
+    grasps, each its own cluster and evaluated, labelled ``success`` (n,) in all of its three trials;
+    no collision negatives; the evaluator's figures NaN."""
+    p = artifact_paths(results, gripper, object_id)
+    poses, widths = np.asarray(poses, np.float64), np.asarray(widths, np.float64)
+    success = np.asarray(success, bool)
+    n = len(poses)
+    edges = mesh.edges_unique_length
+    mrec = {"faces": len(mesh.faces), "vertices": len(mesh.vertices), "volume_m3": float(mesh.volume),
+            "edge_length_mean": float(edges.mean()), "edge_length_std": float(edges.std())}
+
+    def meta(stage, record):
+        return provenance(stage=stage, object_id=object_id, params={}, inputs={}, gripper=gripper, record=record)
+
+    write_store(p["import"], {}, meta("import", {**mrec, "scale_to_m": 1.0, "units": "m",
+                                                 "source_file": f"{object_id}.stl", "source_sha256": "0" * 64}))
+    write_store(p["repair"], {"vertices": Array(np.asarray(mesh.vertices, np.float64), ("vertex", "xyz"), "m"),
+                              "faces": Array(np.asarray(mesh.faces, np.int32), ("face", "corner"))}, meta("repair", mrec))
+    write_store(p["decimate"], {}, meta("decimate", mrec))
+    write_store(p["candidates"], {"object_from_gripper": Array(poses, ("candidate", "row", "col"), "m"),
+                                  "width": Array(widths, ("candidate",), "m")}, meta("candidates", {"candidates": n}))
+    write_store(p["collision_free"], {
+        "object_from_gripper": Array(poses, ("grasp", "row", "col"), "m"), "width": Array(widths, ("grasp",), "m"),
+        "contact_points": Array(np.full((n, 2, 3), np.nan), ("grasp", "finger", "xyz"), "m"),
+        "mesh_index": Array(np.zeros(n, np.uint8), ("grasp",)),
+        "rejected/candidate_index": Array(np.zeros(0, np.int64), ("candidate",)),
+        "rejected/parts": Array(np.zeros(0, np.uint32), ("candidate",)),
+    }, meta("collision_free", {"collision_free": n, "dropped": 0}))
+    idx = np.arange(n, dtype=np.int64)
+    write_store(p["clusters"], {"labels": Array(idx.astype(np.int32), ("grasp",)),
+                                "representatives": Array(idx, ("cluster",))}, meta("clusters", {"clusters": n}))
+    trials = np.repeat(success[:, None], 3, axis=1)
+    failure = np.where(success, 0, FAILURES.index("lost")).astype(np.uint8)
+    ev = {"grasp_index": Array(idx, ("grasp",)), "success": Array(success, ("grasp",)),
+          "failure": Array(failure, ("grasp",)), "success_probability": Array(trials.mean(axis=1), ("grasp",)),
+          "nominal_success": Array(success, ("grasp",)), "nominal_failure": Array(failure, ("grasp",)),
+          "trial_success": Array(trials, ("grasp", "trial")),
+          "trial_failure": Array(np.repeat(failure[:, None], 3, axis=1), ("grasp", "trial")),
+          "failure_phase": Array(np.where(success, -1, 1).astype(np.int8), ("grasp",))}
+    ev.update({q: Array(np.full(n, np.nan), ("grasp",), u) for q, u in QUALITY_UNITS.items()})
+    write_store(p["eval"], ev, meta("evaluate", {"mass_kg": mass, "friction": 1.0,
+                                                 "center_mass": np.asarray(mesh.center_mass).tolist(),
+                                                 "evaluated": n, "successes": int(success.sum())}))
     return p

@@ -31,3 +31,11 @@ properties:
     type: string
     default: ""
     description: The mesh's license.
+  class:
+    type: string
+    default: ""
+    pattern: "^([A-Za-z0-9][A-Za-z0-9_.-]*)?$"
+    description: >
+      Optional: the object's class (Mug, Bolt, ...), kept in the dataset (objects/class) and used by
+      `acronym-export --layout classes` as the class folder. Letters, digits, '_', '.', '-'; empty
+      for none (that export then puts the object in one class for all, GraspFactory).
