@@ -18,6 +18,7 @@ nav:
   - Grippers: grippers.md
   - Engines: engines.md
   - Looking at grasps: visualising.md
+  - Benchmarking a generator: benchmark.md
   - Validation: validation.md
   - Performance and scale: performance.md
   - Clusters: cluster.md

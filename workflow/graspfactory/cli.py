@@ -4,7 +4,8 @@ Your commands: write a manifest of your meshes (manifest), evaluate any grasp se
 dataset's physics protocol (evaluate-grasps), replay one evaluated grasp and check its label
 (audit), draw an object's evaluated grasps (show), and read, compare and exchange datasets (report,
 diff, stats, mesh-metrics, acronym-export, acronym-import). The Snakemake workflow builds the dataset itself; the stages its
-rules run, one object per call, are under `graspfactory stage <name>`.
+rules run, one object per call, are under `graspfactory stage <name>`. Score a grasp generator, or
+its predictions, on a dataset's split with the dataset's own protocol (benchmark).
 
 A gripper is its folder (holding gripper.yaml) or the name of a built-in one (franka_panda,
 robotiq_2f85). Stage parameters come as JSON (--params, the validated config section the rules
@@ -215,17 +216,29 @@ def build_parser() -> argparse.ArgumentParser:
 
     ae = command("acronym-export", "write a dataset in ACRONYM's HDF5 layout (one file per object)")
     ae.add_argument("dataset", help="dataset store (*.zarr)")
-    ae.add_argument("--out", required=True, help="folder to write grasps/*.h5 and meshes/*.obj in")
+    ae.add_argument("--out", required=True, help="folder to write grasps/, meshes/ (and sdf/) in")
     ae.add_argument("--gripper", required=True, help=GRIPPER_HELP + "; its ACRONYM frame is in gripper.yaml")
     ae.add_argument("--objects", nargs="*", help="only these objects")
     ae.add_argument("--all-grasps", action="store_true",
                     help="also the collision-free grasps that were not simulated (labelled 0)")
+    ae.add_argument("--layout", choices=("flat", "classes"), default="flat",
+                    help="flat: grasps/<id>.h5, meshes/<id>.obj; classes: SE(3)-DiffusionFields' layout, "
+                    "grasps/<Class>/, meshes/<Class>/ and the SDF files sdf/<Class>/<id>.json, the class from "
+                    "the manifest's class column (GraspFactory where none) (default: %(default)s)")
+    ae.add_argument("--splits", nargs="+", choices=("train", "val", "test"),
+                    help="the splits to export (default: all for flat, train and val for classes)")
+    ae.add_argument("--sdf-points", type=int,
+                    help="classes: SDF query points per object (default: the 200000 SE(3)-DiF's script asks for)")
+    ae.add_argument("--pcl-points", type=int,
+                    help="classes: surface points per object in the SDF file's pcl (default: 100000)")
 
     ai = command("acronym-import", "read ACRONYM HDF5 grasp files into a dataset store")
     ai.add_argument("files", nargs="+", help="ACRONYM .h5 files (object/file relative to the file's parent folder)")
     ai.add_argument("--out", required=True, help="dataset store (*.zarr)")
     ai.add_argument("--gripper", required=True, help=GRIPPER_HELP + "; its ACRONYM frame is in gripper.yaml")
     ai.add_argument("--split", help="split table; default: every object in train")
+
+    _benchmark_parser(command)
 
     s = command("stage", "the workflow's stages, one object per call (what the Snakemake rules run)")
     _stage_parsers(s)
@@ -327,7 +340,8 @@ def _dispatch(args) -> int:
     if c == "acronym-export":
         from .dataset.acronym import export_acronym
 
-        files = export_acronym(args.dataset, args.out, _gripper(args.gripper), args.objects, args.all_grasps)
+        files = export_acronym(args.dataset, args.out, _gripper(args.gripper), args.objects, args.all_grasps,
+                               args.layout, args.splits, args.sdf_points, args.pcl_points)
         print(f"wrote {len(files)} ACRONYM files under {args.out}")
         return EXIT_OK
     if c == "acronym-import":
@@ -336,6 +350,8 @@ def _dispatch(args) -> int:
         record = import_acronym(args.files, args.out, _gripper(args.gripper), args.split)
         print(json.dumps(record, indent=1))
         return EXIT_OK
+    if c == "benchmark":
+        return _dispatch_benchmark(args)
     raise AssertionError(c)
 
 
@@ -398,14 +414,62 @@ def _dispatch_stage(args) -> int:
         from .objects import read_manifest
 
         params, _ = _params(args, "dataset")
-        ids = [e.object_id for e in read_manifest(args.manifest)]
+        entries = read_manifest(args.manifest)
+        ids = [e.object_id for e in entries]
         config = json.loads(args.full_config) if args.full_config else None
         gripper = load_gripper(_gripper(args.gripper)).name
         record = merge(args.results, gripper, ids, args.split, args.out, args.out_manifest, params, config,
-                       args.threads)
+                       args.threads, {e.object_id: e.object_class for e in entries})
         print(json.dumps(record, indent=1))
         return EXIT_OK
     raise AssertionError(c)
+
+
+# --- graspfactory benchmark -------------------------------------------------------------------------
+
+def _benchmark_parser(command) -> None:
+    from .benchmark import DEFAULT_GRASPS, DEFAULT_POINTS, DEFAULT_SEEDS  # constants only: no numpy here
+
+    b = command("benchmark", "score a grasp generator, or its predictions, on a dataset's split with the dataset's "
+                "own protocol and settings: success rate with its Wilson interval, collisions, coverage, EMD")
+    b.add_argument("dataset", help="dataset store (*.zarr); its config gives every setting")
+    b.add_argument("--split", choices=("train", "val", "test"), default="test",
+                   help="whose objects to score (default: %(default)s)")
+    b.add_argument("--gripper", required=True, help=GRIPPER_HELP + "; the dataset's own")
+    src = b.add_mutually_exclusive_group(required=True)
+    src.add_argument("--predictions", help="folder of predictions, <seed>/<object_id>.<npz|npy|h5|hdf5|zarr> "
+                     "(the formats evaluate-grasps reads)")
+    src.add_argument("--generator", help="a generator's entry point, module:function or path/to/file.py:function, "
+                     "called as generate(points, n, seed[, mesh=, gripper=, config=, object_id=]) -> (poses, "
+                     "widths or None); e.g. graspfactory.benchmark.baselines:prior")
+    b.add_argument("--grasps", type=int, default=DEFAULT_GRASPS,
+                   help="grasps scored per object and seed: the first N (default: %(default)s)")
+    b.add_argument("--seeds", type=int, nargs="+", default=list(DEFAULT_SEEDS),
+                   help=f"the generator's seeds, two or more (default: {' '.join(map(str, DEFAULT_SEEDS))})")
+    b.add_argument("--objects", nargs="+", help="only these objects of the split")
+    b.add_argument("--points", type=int, default=DEFAULT_POINTS,
+                   help="--generator: surface points per object it is given (default: %(default)s)")
+    b.add_argument("--out", required=True, help="folder to write benchmark.json, benchmark.md and the eval stores in")
+    b.add_argument("--threads", type=int, default=1, help=THREADS_HELP)
+
+
+def _dispatch_benchmark(args) -> int:
+    from .benchmark.run import run_benchmark
+
+    result = run_benchmark(args.dataset, args.gripper, args.out, split=args.split, predictions=args.predictions,
+                           generator=args.generator, grasps=args.grasps, seeds_=args.seeds, objects=args.objects,
+                           threads=args.threads, points=args.points)
+    o = result["overall"]
+    for oid, r in result["objects"].items():
+        if r["status"] != "ok":
+            print(f"graspfactory: benchmark: object {oid!r} not scored: {r['reason']}", file=sys.stderr)
+    if not o["objects"]:
+        print(f"graspfactory: error: benchmark: no object could be scored; see {args.out}/benchmark.json",
+              file=sys.stderr)
+        return EXIT_ERROR
+    print(json.dumps({k: o[k] for k in ("objects", "failed", "success_rate", "wilson95", "collision_rate",
+                                        "coverage", "emd")}))
+    return EXIT_OK
 
 
 if __name__ == "__main__":

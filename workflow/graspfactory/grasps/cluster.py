@@ -85,15 +85,28 @@ def condensed_distances(t: np.ndarray, q: np.ndarray, rotation_scale: float, sym
     return d
 
 
+def rotation_dots(qa: np.ndarray, qb: np.ndarray, symmetric: bool) -> np.ndarray:
+    """|qa_i . qb_j| for every pair, (k, n), clipped to [0, 1]: the cosine of half the rotation
+    between grasps a_i and b_j; for the symmetric metric the larger of it and a_i turned half a
+    turn about its approach axis (so arccos of it is the smaller half angle)."""
+    dot = np.abs(qa @ qb.T)
+    if symmetric:
+        dot = np.maximum(dot, np.abs(half_turn(qa) @ qb.T))
+    return np.clip(dot, 0.0, 1.0)
+
+
+def cross_distances(ta: np.ndarray, qa: np.ndarray, tb: np.ndarray, qb: np.ndarray, rotation_scale: float,
+                    symmetric: bool) -> np.ndarray:
+    """d from every grasp of a (k,) to every grasp of b (n,): (k, n)."""
+    dt = np.linalg.norm(ta[:, None, :] - tb[None, :, :], axis=2)
+    return dt + rotation_scale * np.arccos(rotation_dots(qa, qb, symmetric))
+
+
 def distances_to(t: np.ndarray, q: np.ndarray, i: np.ndarray | int, rotation_scale: float,
                  symmetric: bool) -> np.ndarray:
     """d from grasps ``i`` (k,) to all grasps: (k, n)."""
     i = np.atleast_1d(i)
-    dt = np.linalg.norm(t[i][:, None, :] - t[None, :, :], axis=2)
-    dot = np.abs(q[i] @ q.T)
-    if symmetric:
-        dot = np.maximum(dot, np.abs(half_turn(q[i]) @ q.T))
-    return dt + rotation_scale * np.arccos(np.clip(dot, 0.0, 1.0))
+    return cross_distances(t[i], q[i], t, q, rotation_scale, symmetric)
 
 
 def medoids(t, q, labels: np.ndarray, n_labels: int, rotation_scale: float, symmetric: bool) -> np.ndarray:
