@@ -256,6 +256,8 @@ def se3dif_sdf(mesh, n_points: int, n_pcl: int, rng: np.random.Generator, object
     """
     import point_cloud_utils as pcu
 
+    from ..mesh.metrics import closest_on_faces
+
     v = np.ascontiguousarray(mesh.vertices, np.float64)
     f = np.ascontiguousarray(mesh.faces, np.int32)
     scale = float(np.linalg.norm(mesh.extents)) if len(f) else 0.0  # trimesh's Trimesh.scale
@@ -270,9 +272,7 @@ def se3dif_sdf(mesh, n_points: int, n_pcl: int, rng: np.random.Generator, object
                             for sigma, n in zip(SDF_SHELLS, counts)])
     xyz = (query / scale - loc).astype(np.float32)
     p = (xyz.astype(np.float64) + loc) * scale  # the stored point, in metres: its distance is the one stored
-    dist, fid, bc = pcu.closest_points_on_mesh(p, v, f)
-    fid, bc = np.asarray(fid).reshape(-1), np.asarray(bc).reshape(-1, 3)
-    closest = np.einsum("ij,ijk->ik", bc, v[f[fid]])
+    closest, _, fid = closest_on_faces(p, mesh)
     inside = np.asarray(pcu.triangle_soup_fast_winding_number(v, f, p)).reshape(-1) > 0.5
     sign = np.where(inside, -1.0, 1.0)
     offset = p - closest

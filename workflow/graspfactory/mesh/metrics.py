@@ -113,15 +113,21 @@ def mesh_record(mesh: trimesh.Trimesh) -> dict:
     }
 
 
-def closest_points(points: np.ndarray, mesh: trimesh.Trimesh) -> tuple[np.ndarray, np.ndarray]:
-    """Each point's closest point on ``mesh``'s surface, (n, 3), and its distance (m), (n,)."""
+def closest_on_faces(points: np.ndarray, mesh: trimesh.Trimesh) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Each point's closest point on ``mesh``'s surface, (n, 3), its distance (m), (n,), and the
+    face it lies on, (n,)."""
     d, fid, bc = pcu.closest_points_on_mesh(np.ascontiguousarray(points, dtype=np.float64),
                                             np.ascontiguousarray(mesh.vertices, dtype=np.float64),
                                             np.ascontiguousarray(mesh.faces, dtype=np.int32))
     # pcu squeezes the arrays of a single point: keep them (n, ...) for any n
     fid, bc = np.asarray(fid).reshape(-1), np.asarray(bc).reshape(-1, 3)
     tri = np.asarray(mesh.vertices)[np.asarray(mesh.faces)[fid]]
-    return np.einsum("ij,ijk->ik", bc, tri), np.asarray(d, dtype=np.float64).reshape(-1)
+    return np.einsum("ij,ijk->ik", bc, tri), np.asarray(d, dtype=np.float64).reshape(-1), fid
+
+
+def closest_points(points: np.ndarray, mesh: trimesh.Trimesh) -> tuple[np.ndarray, np.ndarray]:
+    """Each point's closest point on ``mesh``'s surface, (n, 3), and its distance (m), (n,)."""
+    return closest_on_faces(points, mesh)[:2]
 
 
 def point_to_mesh(points: np.ndarray, mesh: trimesh.Trimesh) -> np.ndarray:

@@ -33,11 +33,10 @@ from pathlib import Path
 
 import manifold3d
 import numpy as np
-import point_cloud_utils as pcu
 import trimesh
 from scipy.spatial import ConvexHull
 
-from ..mesh.metrics import point_to_mesh
+from ..mesh.metrics import closest_on_faces, point_to_mesh
 from ..errors import Rejection
 from ..store import Array
 from .protocol import inertia_per_kg
@@ -68,13 +67,8 @@ def _both_ways(mesh: trimesh.Trimesh, parts: trimesh.Trimesh, n: int, rng: np.ra
     a corner the point is within the distance to it anyway)."""
     pa, _ = trimesh.sample.sample_surface(mesh, n, seed=rng)
     pb, _ = trimesh.sample.sample_surface(parts, n, seed=rng)
-    d, fid, bc = pcu.closest_points_on_mesh(np.ascontiguousarray(pb, dtype=np.float64),
-                                            np.ascontiguousarray(mesh.vertices, dtype=np.float64),
-                                            np.ascontiguousarray(mesh.faces, dtype=np.int32))
-    fid, bc = np.asarray(fid).reshape(-1), np.asarray(bc).reshape(-1, 3)
-    closest = np.einsum("ij,ijk->ik", bc, np.asarray(mesh.vertices)[np.asarray(mesh.faces)[fid]])
+    closest, d, fid = closest_on_faces(pb, mesh)
     outside = np.einsum("ij,ij->i", pb - closest, np.asarray(mesh.face_normals)[fid]) > 0
-    d = np.asarray(d, dtype=np.float64).reshape(-1)
     return np.concatenate([point_to_mesh(pa, parts), d[outside]]), int((~outside).sum())
 
 
