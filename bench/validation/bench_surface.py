@@ -6,8 +6,8 @@ ABC part as STEP and STL, ACRONYM's Mug and Table, and the Thingi10K meshes that
 each through the pipeline's own import, repair and decompose (the config's settings, each object
 seeded by its name as ``evaluate-grasps`` seeds it):
 
-- decompose: CPU seconds (``process_time``: every thread of this process), parts, the parts'
-  volume sum over the mesh's;
+- decompose: CPU seconds (this process's and CoACD's child process's), parts, CoACD's runs
+  (``coacd_runs``: stopped by the effort bound or not), the parts' volume sum over the mesh's;
 - the union's distance to the surface on ``decompose.distance_samples`` samples on each surface
   (2 x 20,000 by default): 99th percentile and largest (mm), whether within the bound, and the
   representation the simulator gets (``parts``, or ``surface`` for an object out of bound);
@@ -224,6 +224,7 @@ def main(argv: list[str] | None = None):
             "flagged_if_parts": sum(not r["within_bound"] for r in sel),
             "decompose_cpu_s_median": statistics.median(dec), "decompose_cpu_s_max": max(dec),
             "decompose_over_10_cpu_s": sum(x > 10 for x in dec),
+            "coacd_stopped": sum(any(run["stopped"] for run in r.get("coacd_runs", [])) for r in sel),
             "volume_ratio_max": max(r["volume_ratio"] for r in sel),
             "volume_ratio_over_1.2": sum(r["volume_ratio"] > 1.2 for r in sel),
             "p99_mm_max": max(r["p99_mm"] for r in sel), "max_mm_max": max(r["max_mm"] for r in sel),

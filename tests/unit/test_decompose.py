@@ -289,3 +289,18 @@ def test_bodies_are_cut_one_by_one_and_a_cavity_keeps_its_body(params):
     inner.invert()
     hollow = trimesh.util.concatenate([trimesh.creation.box((0.03, 0.02, 0.02)), inner])
     assert len(bodies_to_cut(hollow)) == 1
+
+
+def test_a_coacd_that_prints_nothing_is_stopped_as_stalled(params):
+    """The stall guard: a CoACD child that prints nothing for ``stall_s`` (here shorter than its
+    start-up) is stopped, and the bodies are their hulls, the run recorded as stalled."""
+    from graspfactory.physics.decompose import CoacdStalled, coacd_parts, run_coacd
+
+    comb = _comb(3)
+    p = dict(params, convex_first=False, stall_s=0.01)
+    with pytest.raises(CoacdStalled, match="printed nothing"):
+        run_coacd([comb], p, 5, p["threshold"], 10**6, p["stall_s"])
+    runs = []
+    parts = coacd_parts(comb, p, 5, runs)
+    assert len(runs) == 1 and runs[0]["stopped"] and "printed nothing for 0.01 s" in runs[0]["stalled"]
+    assert len(parts) == 1 and len(parts[0]) == len(comb.convex_hull.vertices)

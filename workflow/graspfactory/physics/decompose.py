@@ -25,10 +25,12 @@ from __future__ import annotations
 
 import json
 import os
+import queue
 import re
 import subprocess
 import sys
 import tempfile
+import threading
 from pathlib import Path
 
 import manifold3d
@@ -260,8 +262,12 @@ np.savez(dst, vertices=np.concatenate(v) if v else np.zeros((0, 3)), ends=np.cum
 _POOL = re.compile(r"waiting pool: (\d+)")
 
 
+class CoacdStalled(RuntimeError):
+    """CoACD made no progress (printed no line) for ``decompose.stall_s`` seconds."""
+
+
 def run_coacd(bodies: list[trimesh.Trimesh], params: dict, seed: int, threshold: float,
-              max_evaluations: int) -> tuple[list[np.ndarray] | None, int]:
+              max_evaluations: int, stall_s: float = 30.0) -> tuple[list[np.ndarray] | None, int]:
     """CoACD's parts of each of ``bodies`` (vertex arrays, in the bodies' order) at
     ``threshold``, run in a child process on one thread (:data:`_COACD_CHILD`), and how many part
     evaluations it made in all; None for the parts where it would make more than
@@ -269,7 +275,10 @@ def run_coacd(bodies: list[trimesh.Trimesh], params: dict, seed: int, threshold:
     its evaluations (each a tree search over cuts: 10 to 40 ms at the default search settings on
     this project's machine, more on a part of many faces; Thingi10K's 49889, 56 faces, needs 1,211
     of them), and the stop depends on their count alone, never on a clock, so the parts are the
-    same bytes on any machine."""
+    same bytes on any machine. The one clock is a stall guard: CoACD printing nothing for
+    ``stall_s`` seconds (it prints a line per part it evaluates, at most about a second apart on
+    this machine) is stopped and :class:`CoacdStalled` raised (measured: on the tray of Thingi10K's
+    fragmented/49884, which touches itself along its rim, one evaluation ran for minutes)."""
     kw = {"threshold": float(threshold), "max_convex_hull": params["max_convex_hull"] if params["merge"] == "coacd" else -1,
           "preprocess_mode": params["preprocess_mode"], "preprocess_resolution": params["preprocess_resolution"],
           "resolution": params["resolution"], "mcts_iterations": params["mcts_iterations"],
@@ -286,8 +295,19 @@ def run_coacd(bodies: list[trimesh.Trimesh], params: dict, seed: int, threshold:
         env = dict(os.environ, OMP_NUM_THREADS="1")
         proc = subprocess.Popen([sys.executable, "-c", _COACD_CHILD, str(src), str(dst), json.dumps(kw)],
                                 stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True, env=env)
+        lines: queue.Queue = queue.Queue()
+        reader = threading.Thread(target=lambda: [lines.put(x) for x in proc.stdout] + [lines.put(None)], daemon=True)
+        reader.start()
         evaluations, stopped, tail = 0, False, []
-        for line in proc.stdout:
+        while True:
+            try:
+                line = lines.get(timeout=stall_s)
+            except queue.Empty:  # no line for stall_s: CoACD hangs inside one evaluation
+                proc.kill()
+                proc.wait()
+                raise CoacdStalled(f"CoACD printed nothing for {stall_s:g} s after {evaluations} part evaluations")
+            if line is None:
+                break
             tail = (tail + [line])[-20:]
             m = _POOL.search(line)
             if m and not stopped:
@@ -325,15 +345,21 @@ def coacd_parts(mesh: trimesh.Trimesh, params: dict, seed: int, runs: list | Non
     keeps a body that is convex enough whole, in one evaluation), within an effort bound: at the
     config's threshold with at most ``max_evaluations`` part evaluations in all; where that would
     take more, at twice the threshold (fewer cuts) with at most a quarter as many; where that too
-    would, each body's convex hull, which the bound then judges like any parts. Each run
-    (threshold, evaluations, whether it was stopped) is appended to ``runs``."""
+    would, or where CoACD stalls (:class:`CoacdStalled`), each body's convex hull, which the bound
+    then judges like any parts. Each run (threshold, evaluations, whether it was stopped, why it
+    stalled) is appended to ``runs``."""
     cut = bodies_to_cut(coacd_input(mesh, params))
     cap = int(params["max_evaluations"])
     for threshold, limit in ((params["threshold"], cap), (2.0 * params["threshold"], max(cap // 4, 1))):
-        parts, n = run_coacd(cut, params, seed, threshold, limit)
+        run = {"threshold": float(threshold), "bodies": len(cut), "max_evaluations": limit}
+        try:
+            parts, n = run_coacd(cut, params, seed, threshold, limit, params["stall_s"])
+        except CoacdStalled as e:
+            if runs is not None:
+                runs.append(dict(run, stopped=True, stalled=str(e)))
+            break
         if runs is not None:
-            runs.append({"threshold": float(threshold), "bodies": len(cut), "evaluations": n, "max_evaluations": limit,
-                         "stopped": parts is None})
+            runs.append(dict(run, evaluations=n, stopped=parts is None))
         if parts is not None:
             return parts
     return [np.asarray(b.convex_hull.vertices, dtype=np.float64) for b in cut]
