@@ -586,14 +586,14 @@ properties:
       max_evaluations:
         type: integer
         minimum: 1
-        default: 450
+        default: 400
         x-unit: "- (part evaluations)"
         x-source: >
           measured (one thread, the default search settings): a part evaluation (a tree search over cuts) costs
           about 10 to 15 ms on meshes of up to a few thousand faces; Thingi10K's 49889 (56 faces) needs 1,211
-          and 61457 (96 faces) 3,359 (14 and 27 CPU-s), the default top plate 435 (6.7 CPU-s); 450, then 112 at
-          twice the threshold, keep one object's CoACD within about 8.5 CPU-s, of the 10 CPU-s budget for
-          decompose
+          and 61457 (96 faces) 3,359 (14 and 27 CPU-s), the default top plate 435 (6.7 CPU-s alone, 8.6 with
+          its merge, 10.4 on a loaded machine); 400, then 100 at twice the threshold, keep one object's CoACD
+          and merge within about 8 CPU-s, of the 10 CPU-s budget for decompose
         description: >
           Effort bound on CoACD, by count, never by clock: a run that would evaluate more parts than this is
           stopped and run again at twice the threshold with a quarter as many; where that too is stopped, the
