@@ -19,6 +19,7 @@ nav:
   - Engines: engines.md
   - Looking at grasps: visualising.md
   - Benchmarking a generator: benchmark.md
+  - Generated parts: parts.md
   - Validation: validation.md
   - Performance and scale: performance.md
   - Clusters: cluster.md
@@ -34,6 +35,8 @@ markdown_extensions:
   - toc: {permalink: true}
   - pymdownx.details
   - pymdownx.superfences
+  # docs/parts.md shows config.benchmark.yaml as it is (its comments hold the time estimate)
+  - pymdownx.snippets: {base_path: [.], check_paths: true}
 plugins:
   - search
   - mkdocstrings:

@@ -113,7 +113,7 @@ ANGLE_TOL_DEG = 10.0  # across flats: within this of a flat normal; across corne
 FACE_TOL_DEG = 10.0   # base: both contact normals within this of the closing axis
 SIDE_TOL = 0.2e-3     # a contact on a hex side face: at least d - this from the axis (m)
 Z_TOL = 0.1e-3        # a contact in the head's z range, within this (m)
-BASE_CENTRE_R = 0.011  # base: the boss's radius (make_default_objects.base)
+BASE_CENTRE_R = 0.011  # base: the boss's radius (graspfactory.parts.families.Base, the default base)
 BASE_AWAY_R = 0.024    # base: the raceway's inner radius
 #: per kind of object: (failure class, control class)
 CLASSES = {"hex": ("across_corners", "across_flats"), "base": ("near_centre", "elsewhere")}

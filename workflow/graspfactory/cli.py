@@ -5,7 +5,8 @@ dataset's physics protocol (evaluate-grasps), replay one evaluated grasp and che
 (audit), draw an object's evaluated grasps (show), and read, compare and exchange datasets (report,
 diff, stats, mesh-metrics, acronym-export, acronym-import). The Snakemake workflow builds the dataset itself; the stages its
 rules run, one object per call, are under `graspfactory stage <name>`. Score a grasp generator, or
-its predictions, on a dataset's split with the dataset's own protocol (benchmark).
+its predictions, on a dataset's split with the dataset's own protocol (benchmark). Generate a
+folder of parametric industrial parts and their manifest, with no download (make-parts).
 
 A gripper is its folder (holding gripper.yaml) or the name of a built-in one (franka_panda,
 robotiq_2f85). Stage parameters come as JSON (--params, the validated config section the rules
@@ -107,9 +108,10 @@ def _stage_parsers(stage) -> None:
     e.add_argument("--out-recording", required=True, help="recording (.rrd) to write")
     e.add_argument("--threads", type=int, default=1, help=THREADS_HELP)
 
-    sp = sub.add_parser("split", help="train / val / test by object (stable when objects are added)")
+    sp = sub.add_parser("split", help="train / val / test by object, or by the manifest's group where it gives one "
+                        "(stable when objects are added)")
     sp.add_argument("--manifest", required=True, help="object manifest (TSV)")
-    sp.add_argument("--out", required=True, help="split table to write (TSV: object_id, split, key)")
+    sp.add_argument("--out", required=True, help="split table to write (TSV: object_id, split, key[, group])")
     sp.add_argument("--out-lists", required=True, help="folder to write train.txt, val.txt, test.txt in")
     _config_args(sp, "split")
 
@@ -239,6 +241,7 @@ def build_parser() -> argparse.ArgumentParser:
     ai.add_argument("--split", help="split table; default: every object in train")
 
     _benchmark_parser(command)
+    _make_parts_parser(command)
 
     s = command("stage", "the workflow's stages, one object per call (what the Snakemake rules run)")
     _stage_parsers(s)
@@ -352,6 +355,8 @@ def _dispatch(args) -> int:
         return EXIT_OK
     if c == "benchmark":
         return _dispatch_benchmark(args)
+    if c == "make-parts":
+        return _dispatch_make_parts(args)
     raise AssertionError(c)
 
 
@@ -404,8 +409,9 @@ def _dispatch_stage(args) -> int:
         from .objects import read_manifest
 
         params, seed = _params(args, "split")
-        ids = [e.object_id for e in read_manifest(args.manifest)]
-        counts = write_split(ids, params["fractions"], seed, args.out, args.out_lists)
+        entries = read_manifest(args.manifest)
+        counts = write_split([e.object_id for e in entries], params["fractions"], seed, args.out, args.out_lists,
+                             {e.object_id: e.group for e in entries if e.group})
         print(json.dumps(counts))
         return EXIT_OK
     if c == "merge":
@@ -469,6 +475,35 @@ def _dispatch_benchmark(args) -> int:
         return EXIT_ERROR
     print(json.dumps({k: o[k] for k in ("objects", "failed", "success_rate", "wilson95", "collision_rate",
                                         "coverage", "emd")}))
+    return EXIT_OK
+
+
+# --- graspfactory make-parts ------------------------------------------------------------------------
+
+def _make_parts_parser(command) -> None:
+    from .parts import FAMILY_NAMES, VARIANTS  # constants only: no manifold3d, no numpy here
+
+    mp = command("make-parts", "write parametric industrial parts (12 families, drawn by seed) as STL files and their "
+                 "manifest, with a class (the family) and a group (its design) per part; no download")
+    mp.add_argument("--out", required=True, help="folder to write <family>/<id>.stl, manifest.tsv and parts.json in")
+    mp.add_argument("--per-family", type=int, required=True, help="parts of each family")
+    mp.add_argument("--seed", type=int, default=0, help="the parts' seed: the same seed writes the same bytes "
+                    "(default: %(default)s)")
+    mp.add_argument("--families", nargs="+", choices=FAMILY_NAMES, metavar="FAMILY",
+                    help=f"only these families (default: all: {' '.join(FAMILY_NAMES)})")
+    mp.add_argument("--variants", type=int, default=VARIANTS,
+                    help="variants per design, the near-copies one group holds (default: %(default)s)")
+
+
+def _dispatch_make_parts(args) -> int:
+    from .errors import InputError
+    from .parts.make import make_parts
+
+    if args.per_family < 1 or args.variants < 1:
+        raise InputError("make-parts: --per-family and --variants must be at least 1")
+    parts = make_parts(args.out, args.per_family, args.seed, args.families, args.variants)
+    groups = len({p.group for p in parts})
+    print(f"wrote {len(parts)} parts in {groups} groups to {args.out} (manifest {args.out}/manifest.tsv)")
     return EXIT_OK
 
 

@@ -21,7 +21,8 @@ if TYPE_CHECKING:  # trimesh is imported where a mesh is read, not to read a man
 
 MANIFEST_COLUMNS = ("object_id", "path", "sha256", "units", "source", "license")
 # The schema's optional ``class`` column (the object's class, on into the dataset's objects/class)
-# is not among the columns ``graspfactory manifest`` writes.
+# and ``group`` column (objects the split keeps together) are not among the columns
+# ``graspfactory manifest`` writes; ``graspfactory make-parts`` writes both.
 MESH_SUFFIXES = {".obj", ".stl", ".ply", ".off", ".glb", ".gltf", ".step", ".stp"}
 #: Formats whose coordinates are in metres after loading (STEP declares its unit and is
 #: converted to metres by cascadio; glTF is metres by specification).
@@ -45,6 +46,7 @@ class ObjectEntry:
     source: str = ""
     license: str = ""
     object_class: str = ""  # the manifest's optional ``class`` column ("" for none)
+    group: str = ""  # the manifest's optional ``group`` column: the split keeps a group together
 
     def scale(self) -> float:
         """Metres per file unit."""
@@ -85,7 +87,7 @@ def read_manifest(path: str | os.PathLike) -> list[ObjectEntry]:
         seen.add(row["object_id"])
         entries.append(ObjectEntry(row["object_id"], (base / row["path"]).resolve(), row["sha256"],
                                    row["units"], row.get("source", ""), row.get("license", ""),
-                                   row.get("class", "")))
+                                   row.get("class", ""), row.get("group", "")))
     return entries
 
 

@@ -24,6 +24,7 @@ STAGE_IDS = {
     "training": 10,
     "acronym_sdf": 11,
     "benchmark": 12,
+    "parts": 13,
 }
 
 

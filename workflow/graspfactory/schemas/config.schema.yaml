@@ -685,9 +685,10 @@ properties:
     additionalProperties: false
     default: {}
     description: >
-      Train / val / test by object. Each object draws u in [0, 1) from its own seed (seed, object
-      id, stage "split") and the fractions cut [0, 1); an object's split never changes when others
-      are added.
+      Train / val / test by object, or by group where the manifest gives one. Each object draws u
+      in [0, 1) from its own seed (seed, object id, stage "split"), an object of a group from its
+      group's name instead (so a group's objects share one split), and the fractions cut [0, 1); an
+      object's split never changes when others are added.
     properties:
       fractions:
         type: object
@@ -696,7 +697,7 @@ properties:
         default: {train: 0.8783525, val: 0.0976174, test: 0.0240301}
         x-unit: "fraction of the objects"
         x-source: "the paper's split: 12,903 / 1,434 / 353 objects (GraspFactory, Section 3.5)"
-        description: The share of the objects in each split.
+        description: The share of the objects (or of the groups, where the manifest gives them) in each split.
         properties:
           train: {type: number, minimum: 0, maximum: 1}
           val: {type: number, minimum: 0, maximum: 1}

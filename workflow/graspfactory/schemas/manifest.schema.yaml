@@ -39,3 +39,11 @@ properties:
       Optional: the object's class (Mug, Bolt, ...), kept in the dataset (objects/class) and used by
       `acronym-export --layout classes` as the class folder. Letters, digits, '_', '.', '-'; empty
       for none (that export then puts the object in one class for all, GraspFactory).
+  group:
+    type: string
+    default: ""
+    pattern: "^([A-Za-z0-9][A-Za-z0-9_.-]*)?$"
+    description: >
+      Optional: the object's group (the variants of one design, near-copies of each other). The
+      split draws one key per group, so a group's objects all go to one split; empty for none (the
+      object draws its own key, by its id).
