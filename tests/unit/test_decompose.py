@@ -291,16 +291,31 @@ def test_bodies_are_cut_one_by_one_and_a_cavity_keeps_its_body(params):
     assert len(bodies_to_cut(hollow)) == 1
 
 
-def test_a_coacd_that_prints_nothing_is_stopped_as_stalled(params):
-    """The stall guard: a CoACD child that prints nothing for ``stall_s`` (here shorter than its
-    start-up) is stopped, and the bodies are their hulls, the run recorded as stalled."""
-    from graspfactory.physics.decompose import CoacdStalled, coacd_parts, run_coacd
+def test_a_coacd_that_works_without_a_line_is_stopped_as_stalled(params):
+    """The stall guard: a CoACD child that works ``stall_cpu_s`` of its own CPU seconds without a
+    line (here a twentieth of a second, less than its one evaluation of a 20,480-face sphere) is
+    stopped, and the body is its hull, within the vertex cap, the run recorded as stalled."""
+    from graspfactory.physics.decompose import CoacdStalled, coacd_parts, hull_vertex_cap, run_coacd
 
-    comb = _comb(3)
-    p = dict(params, convex_first=False, stall_s=0.01)
-    with pytest.raises(CoacdStalled, match="printed nothing"):
-        run_coacd([comb], p, 5, p["threshold"], 10**6, p["stall_s"])
+    sphere = trimesh.creation.icosphere(subdivisions=5, radius=0.03)
+    p = dict(params, convex_first=False, stall_cpu_s=0.05)
+    with pytest.raises(CoacdStalled, match="without a line"):
+        run_coacd([sphere], p, 5, p["threshold"], 10**6, p["stall_cpu_s"])
     runs = []
-    parts = coacd_parts(comb, p, 5, runs)
-    assert len(runs) == 1 and runs[0]["stopped"] and "printed nothing for 0.01 s" in runs[0]["stalled"]
-    assert len(parts) == 1 and len(parts[0]) == len(comb.convex_hull.vertices)
+    parts = coacd_parts(sphere, dict(p, max_faces=0), 5, runs)
+    assert len(runs) == 1 and runs[0]["stopped"] and "0.05 CPU-s without a line" in runs[0]["stalled"]
+    assert len(parts) == 1 and len(parts[0]) <= hull_vertex_cap(p)
+
+
+def test_a_hull_in_place_of_parts_keeps_to_the_vertex_cap():
+    """The fallback hull of a body whose hull has more vertices than the cap (a sphere's 642) is
+    the hull of a farthest-point sample of them: at most the cap, every vertex one of the hull's,
+    and most of the volume."""
+    from graspfactory.physics.decompose import capped_hull
+
+    sphere = trimesh.creation.icosphere(subdivisions=3, radius=0.03)
+    v = capped_hull(np.asarray(sphere.vertices), 64)
+    assert len(v) <= 64 and trimesh.convex.convex_hull(v).volume > 0.85 * sphere.volume
+    assert np.all(np.min(np.linalg.norm(v[:, None] - sphere.vertices[None], axis=2), axis=1) < 1e-12)
+    small = trimesh.creation.box((0.01, 0.01, 0.01))
+    assert len(capped_hull(np.asarray(small.vertices), 64)) == 8

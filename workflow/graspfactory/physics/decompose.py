@@ -263,11 +263,22 @@ _POOL = re.compile(r"waiting pool: (\d+)")
 
 
 class CoacdStalled(RuntimeError):
-    """CoACD made no progress (printed no line) for ``decompose.stall_s`` seconds."""
+    """CoACD worked ``decompose.stall_cpu_s`` CPU seconds without printing a line."""
+
+
+def _cpu_s(pid: int) -> float | None:
+    """A live process's CPU seconds (user and system) from /proc; None where that is not there
+    (not Linux, or the process has ended)."""
+    try:
+        with open(f"/proc/{pid}/stat") as f:
+            fields = f.read().rsplit(")", 1)[1].split()
+        return (int(fields[11]) + int(fields[12])) / os.sysconf("SC_CLK_TCK")
+    except (OSError, ValueError, IndexError):
+        return None
 
 
 def run_coacd(bodies: list[trimesh.Trimesh], params: dict, seed: int, threshold: float,
-              max_evaluations: int, stall_s: float = 30.0) -> tuple[list[np.ndarray] | None, int]:
+              max_evaluations: int, stall_cpu_s: float = 8.0) -> tuple[list[np.ndarray] | None, int]:
     """CoACD's parts of each of ``bodies`` (vertex arrays, in the bodies' order) at
     ``threshold``, run in a child process on one thread (:data:`_COACD_CHILD`), and how many part
     evaluations it made in all; None for the parts where it would make more than
@@ -275,10 +286,12 @@ def run_coacd(bodies: list[trimesh.Trimesh], params: dict, seed: int, threshold:
     its evaluations (each a tree search over cuts: 10 to 40 ms at the default search settings on
     this project's machine, more on a part of many faces; Thingi10K's 49889, 56 faces, needs 1,211
     of them), and the stop depends on their count alone, never on a clock, so the parts are the
-    same bytes on any machine. The one clock is a stall guard: CoACD printing nothing for
-    ``stall_s`` seconds (it prints a line per part it evaluates, at most about a second apart on
-    this machine) is stopped and :class:`CoacdStalled` raised (measured: on the tray of Thingi10K's
-    fragmented/49884, which touches itself along its rim, one evaluation ran for minutes)."""
+    same bytes on any machine. A stall guard stops a CoACD that works ``stall_cpu_s`` CPU seconds
+    (its own, read from /proc, so a loaded machine does not trip it) without printing a line, and
+    raises :class:`CoacdStalled`: it prints a line as it finishes each part, and the longest gap
+    measured is one evaluation of a whole 10,000-face mesh (GRASPA's pear: 2.2 s); on the tray of
+    Thingi10K's fragmented/49884, which touches itself along its rim, one evaluation ran for
+    minutes. Without /proc the guard is off."""
     kw = {"threshold": float(threshold), "max_convex_hull": params["max_convex_hull"] if params["merge"] == "coacd" else -1,
           "preprocess_mode": params["preprocess_mode"], "preprocess_resolution": params["preprocess_resolution"],
           "resolution": params["resolution"], "mcts_iterations": params["mcts_iterations"],
@@ -299,13 +312,19 @@ def run_coacd(bodies: list[trimesh.Trimesh], params: dict, seed: int, threshold:
         reader = threading.Thread(target=lambda: [lines.put(x) for x in proc.stdout] + [lines.put(None)], daemon=True)
         reader.start()
         evaluations, stopped, tail = 0, False, []
+        since = _cpu_s(proc.pid)  # the child's CPU seconds at its last line
         while True:
             try:
-                line = lines.get(timeout=stall_s)
-            except queue.Empty:  # no line for stall_s: CoACD hangs inside one evaluation
-                proc.kill()
-                proc.wait()
-                raise CoacdStalled(f"CoACD printed nothing for {stall_s:g} s after {evaluations} part evaluations")
+                line = lines.get(timeout=0.25)
+            except queue.Empty:
+                used = _cpu_s(proc.pid)
+                if used is not None and since is not None and used - since > stall_cpu_s:
+                    proc.kill()  # it works on without a line: CoACD hangs inside one evaluation
+                    proc.wait()
+                    raise CoacdStalled(f"CoACD worked {stall_cpu_s:g} CPU-s without a line, after {evaluations} "
+                                       "part evaluations")
+                continue
+            since = _cpu_s(proc.pid)
             if line is None:
                 break
             tail = (tail + [line])[-20:]
@@ -353,7 +372,7 @@ def coacd_parts(mesh: trimesh.Trimesh, params: dict, seed: int, runs: list | Non
     for threshold, limit in ((params["threshold"], cap), (2.0 * params["threshold"], max(cap // 4, 1))):
         run = {"threshold": float(threshold), "bodies": len(cut), "max_evaluations": limit}
         try:
-            parts, n = run_coacd(cut, params, seed, threshold, limit, params["stall_s"])
+            parts, n = run_coacd(cut, params, seed, threshold, limit, params["stall_cpu_s"])
         except CoacdStalled as e:
             if runs is not None:
                 runs.append(dict(run, stopped=True, stalled=str(e)))
@@ -362,7 +381,22 @@ def coacd_parts(mesh: trimesh.Trimesh, params: dict, seed: int, runs: list | Non
             runs.append(dict(run, evaluations=n, stopped=parts is None))
         if parts is not None:
             return parts
-    return [np.asarray(b.convex_hull.vertices, dtype=np.float64) for b in cut]
+    return [capped_hull(np.asarray(b.convex_hull.vertices, dtype=np.float64), hull_vertex_cap(params)) for b in cut]
+
+
+def capped_hull(points: np.ndarray, cap: int) -> np.ndarray:
+    """The vertices of a hull of at most ``cap`` of ``points``' hull vertices: the farthest-point
+    sample of them (the first the farthest from their centroid, each next the farthest from those
+    taken), a hull inside the whole one, which the bound then judges like any parts."""
+    v = _hull(points)[0]
+    if len(v) <= cap:
+        return v
+    take = [int(np.argmax(np.linalg.norm(v - v.mean(axis=0), axis=1)))]
+    d = np.linalg.norm(v - v[take[0]], axis=1)
+    while len(take) < cap:
+        take.append(int(np.argmax(d)))
+        d = np.minimum(d, np.linalg.norm(v - v[take[-1]], axis=1))
+    return _hull(v[sorted(take)])[0]
 
 
 def decompose(mesh: trimesh.Trimesh, params: dict, seed: int, runs: list | None = None) -> list[np.ndarray]:

@@ -598,18 +598,20 @@ properties:
           Effort bound on CoACD, by count, never by clock: a run that would evaluate more parts than this is
           stopped and run again at twice the threshold with a quarter as many; where that too is stopped, the
           mesh's convex hull (judged by the bound like any parts). The record's coacd_runs lists the runs.
-      stall_s:
+      stall_cpu_s:
         type: number
         exclusiveMinimum: 0
-        default: 30
-        x-unit: "s (wall clock)"
+        default: 8
+        x-unit: "CPU-s (CoACD's own)"
         x-source: >
-          stated reason: CoACD prints a line per part it evaluates, at most about a second apart on this project's
-          machine (0.6 CPU-s per evaluation on a 20,000-face scan); on the tray of Thingi10K's fragmented/49884, which
-          touches itself along its rim, one evaluation ran for minutes. 30 s is 30 times the longest gap seen
+          measured: CoACD prints a line as it finishes each part; the longest gap is one evaluation of a whole
+          10,000-face mesh (GRASPA's pear: 2.2 s on this project's machine); on the tray of Thingi10K's
+          fragmented/49884, which touches itself along its rim, one evaluation ran for minutes. 8 CPU-s keeps a
+          stalled object's decompose near the 10 CPU-s budget
         description: >
-          A CoACD run that prints nothing for this long is stopped as stalled, and each body is its convex hull
-          (the record's coacd_runs says so): a guard against a hang, the one clock in decompose, not a budget.
+          A CoACD run that works this many of its own CPU seconds (read from /proc, so a loaded machine does not
+          trip it) without printing a line is stopped as stalled, and each body is its convex hull (the record's
+          coacd_runs says so). Off where /proc is not there.
       surface_max_faces:
         type: integer
         minimum: 0
