@@ -1,11 +1,14 @@
-"""The package installs: a wheel built from this checkout, installed with its pinned dependencies
-in a fresh virtual environment outside the repository, runs ``evaluate-grasps`` on the example
-the package ships and ``audit`` on its output, with no path into the checkout anywhere.
+"""The package installs: a wheel built from this checkout, installed in a fresh virtual
+environment outside the repository (its pinned dependencies hard-linked from the environment the
+tests run in, which the README's install resolved from the index, and ``pip check`` holding them
+to the wheel's requirements; installed from the index where no hard link can be made), runs
+``evaluate-grasps`` on the example the package ships and ``audit`` on its output, with no path
+into the checkout anywhere.
 
 The wheel is built the way ``python -m build`` builds one: an sdist first (what MANIFEST.in and
 setup.py put in it), then the wheel from the unpacked sdist, so a file the sdist forgets is a
 file the installed package misses. Installing downloads the dependencies from the package index
-unless pip's cache holds them (about 3.5 minutes with an empty cache on 2 cores).
+unless pip's cache holds them (about 3.5 minutes with an empty cache on 2 cores), where it has to.
 """
 
 from __future__ import annotations
@@ -15,6 +18,7 @@ import os
 import shutil
 import subprocess
 import sys
+import sysconfig
 import tarfile
 import time
 from pathlib import Path
@@ -37,6 +41,34 @@ def _run(cmd, cwd, env, check=True, timeout=1800):
 
 def _inside(path, root) -> bool:
     return Path(path).resolve().is_relative_to(Path(root).resolve())
+
+
+def _link_dependencies(root: Path) -> bool:
+    """Hard links to every distribution installed in this test's environment, except graspfactory
+    itself (its editable install: the dist-info, the path hook and its finder), in the fresh
+    environment's site-packages (made without pip: pip and setuptools come linked too). The checkout's README install
+    has already resolved and installed the same pinned requirements from the index; copying them
+    took about 80 of this test's 130 CPU-seconds on 2 cores. False where hard links cannot be made
+    (another file system): the caller then installs from the index."""
+    src = Path(sysconfig.get_paths()["purelib"])
+    dst = Path(sysconfig.get_paths(vars={"base": str(root), "platbase": str(root)})["purelib"])
+    if not dst.is_dir():
+        return False
+    own = ("graspfactory", "__editable__", "_graspfactory")
+    present = {p.name.split("-")[0].lower() for p in dst.glob("*.dist-info")}  # venv's pip (and setuptools)
+    names = [p for p in sorted(src.iterdir()) if not p.name.startswith(own) and not (dst / p.name).exists()
+             and not (p.name.endswith(".dist-info") and p.name.split("-")[0].lower() in present)]
+    try:
+        for p in names:
+            if p.is_dir():
+                shutil.copytree(p, dst / p.name, symlinks=True, copy_function=os.link)
+            else:
+                os.link(p, dst / p.name)
+    except OSError:
+        shutil.rmtree(root)
+        subprocess.run([sys.executable, "-m", "venv", str(root)], check=True)
+        return False
+    return True
 
 
 @pytest.fixture(scope="module")
@@ -62,12 +94,20 @@ def venv(tmp_path_factory):
     _run([sys.executable, "-m", "pip", "wheel", "--no-deps", "--no-build-isolation", "-q", "-w", dist, src], tmp, env)
     (wheel,) = dist.glob("graspfactory-*.whl")
     root = tmp / "venv"
-    _run([sys.executable, "-m", "venv", root], tmp, env)
+    _run([sys.executable, "-m", "venv", "--without-pip", root], tmp, env)  # pip too is linked, or installed below
     t0 = time.perf_counter()
-    # --no-compile: no bytecode for the dependencies' every module (about 16 CPU-seconds of the
-    # install on 2 cores); Python compiles what the tests import as it imports it
-    _run([root / "bin" / "python", "-m", "pip", "install", "-q", "--no-compile", wheel], tmp, env)
-    print(f"\ninstalled {wheel.name} with its dependencies in {time.perf_counter() - t0:.0f} s")
+    py = root / "bin" / "python"
+    if _link_dependencies(root):
+        # the wheel alone, then pip's own check that every requirement it pins is met
+        _run([py, "-m", "pip", "install", "-q", "--no-compile", "--no-deps", wheel], tmp, env)
+        _run([py, "-m", "pip", "check"], tmp, env)
+        how = "its dependencies linked from this environment, pip check passed"
+    else:
+        # --no-compile: no bytecode for the dependencies' every module (about 16 CPU-seconds of the
+        # install on 2 cores); Python compiles what the tests import as it imports it
+        _run([py, "-m", "pip", "install", "-q", "--no-compile", wheel], tmp, env)
+        how = "with its dependencies from the index or pip's cache"
+    print(f"\ninstalled {wheel.name} ({how}) in {time.perf_counter() - t0:.0f} s")
     work = tmp / "work"
     work.mkdir()
     return root, work, dict(env, PATH=f"{root / 'bin'}{os.pathsep}{env.get('PATH', '')}")

@@ -33,8 +33,14 @@ from conftest import box_model, face_grasp, run_bench  # noqa: E402
 WIDTH_TOL = {"franka_panda": 1e-3, "robotiq_2f85": 1e-3}
 
 
-def short(protocol: dict, scale: float = 0.4) -> dict:
-    """The gripper's protocol with every phase ``scale`` as long (the same moves, faster)."""
+def short(protocol: dict, scale: float = 0.3) -> dict:
+    """The gripper's protocol with every phase ``scale`` as long (the same moves, faster): MJX on
+    JAX's CPU backend takes about a quarter of a second per step of a batch of four worlds, so the
+    protocol's length is most of these tests' time (measured: the 2F-85's batch 68 s at 0.4). The
+    C engine gives the cases below the same outcomes at 0.2, 0.25, 0.3 and 0.4 (measured), and
+    the first test holds both engines to them at this one; at 0.25 the 2F-85's mean squeeze on
+    the heavier box differed between the engines by 15% (174.7 N in MJX, 205.5 in C), over the
+    test's 10%, which the transient of a shorter squeeze explains, so 0.3."""
     return dict(protocol, phases=[dict(p, duration=p["duration"] * scale) for p in protocol["phases"]])
 
 
