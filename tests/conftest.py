@@ -13,7 +13,16 @@ import subprocess
 import sys
 from pathlib import Path
 
-import numpy as np
+#: One thread per process for the libraries' own thread pools (OpenMP, OpenBLAS, XLA's Eigen), in
+#: this process and, through the environment, in the xdist workers and every Snakemake job the
+#: tests start: the suite runs two workers and background workflows on 2 cores, and a pool that
+#: spins for cores another process holds slowed some tests tenfold (measured in a CI run: the open
+#: sheet's repair 92 s, 7 s alone; MJX's two batches 403 s, about 150 alone). Set before numpy is
+#: imported; a value the caller set is kept.
+os.environ.setdefault("OMP_NUM_THREADS", "1")
+os.environ.setdefault("XLA_FLAGS", "--xla_cpu_multi_thread_eigen=false")
+
+import numpy as np  # noqa: E402
 import pytest
 import trimesh
 import yaml
