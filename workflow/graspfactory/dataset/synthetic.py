@@ -31,6 +31,24 @@ def _poses(n: int, rng: np.random.Generator) -> np.ndarray:
     return T
 
 
+def _write_mesh_stores(p: dict[str, Path], gripper: str, object_id: str, mesh, scale_to_m: float, units: str):
+    """The import, repair and decimate stores of ``mesh`` (m, the repaired mesh); returns the
+    provenance maker (stage, record) the object's other stores use."""
+    edges = mesh.edges_unique_length
+    mrec = {"faces": len(mesh.faces), "vertices": len(mesh.vertices), "volume_m3": float(mesh.volume),
+            "edge_length_mean": float(edges.mean()), "edge_length_std": float(edges.std())}
+
+    def meta(stage, record):
+        return provenance(stage=stage, object_id=object_id, params={}, inputs={}, gripper=gripper, record=record)
+
+    write_store(p["import"], {}, meta("import", {**mrec, "scale_to_m": scale_to_m, "units": units,
+                                                 "source_file": f"{object_id}.stl", "source_sha256": "0" * 64}))
+    write_store(p["repair"], {"vertices": Array(np.asarray(mesh.vertices, np.float64), ("vertex", "xyz"), "m"),
+                              "faces": Array(np.asarray(mesh.faces, np.int32), ("face", "corner"))}, meta("repair", mrec))
+    write_store(p["decimate"], {}, meta("decimate", mrec))
+    return meta
+
+
 def write_object(results: str | os.PathLike, gripper: str, object_id: str, n_grasps: int, n_negatives: int,
                  rng: np.random.Generator, evaluated: int = 60, rejected: bool = False) -> dict[str, Path]:
     """Write one object's synthetic artifacts under ``results``; returns their paths."""
@@ -44,18 +62,7 @@ def write_object(results: str | os.PathLike, gripper: str, object_id: str, n_gra
                                                  reason="synthetic rejection"))
         return p
     mesh = trimesh.creation.icosphere(subdivisions=1, radius=float(rng.uniform(0.02, 0.08)))
-    edges = mesh.edges_unique_length
-    mrec = {"faces": len(mesh.faces), "vertices": len(mesh.vertices), "volume_m3": float(mesh.volume),
-            "edge_length_mean": float(edges.mean()), "edge_length_std": float(edges.std())}
-
-    def meta(stage, record):
-        return provenance(stage=stage, object_id=object_id, params={}, inputs={}, gripper=gripper, record=record)
-
-    write_store(p["import"], {}, meta("import", {**mrec, "scale_to_m": 0.001, "units": "mm",
-                                                 "source_file": f"{object_id}.stl", "source_sha256": "0" * 64}))
-    write_store(p["repair"], {"vertices": Array(mesh.vertices, ("vertex", "xyz"), "m"),
-                              "faces": Array(mesh.faces.astype(np.int32), ("face", "corner"))}, meta("repair", mrec))
-    write_store(p["decimate"], {}, meta("decimate", mrec))
+    meta = _write_mesh_stores(p, gripper, object_id, mesh, 0.001, "mm")
     n, m = n_grasps, n_negatives
     poses, widths = _poses(n + m, rng), rng.uniform(0.005, 0.08, n + m)
     order = rng.permutation(n + m)
@@ -106,18 +113,7 @@ def write_given_object(results: str | os.PathLike, gripper: str, object_id: str,
     poses, widths = np.asarray(poses, np.float64), np.asarray(widths, np.float64)
     success = np.asarray(success, bool)
     n = len(poses)
-    edges = mesh.edges_unique_length
-    mrec = {"faces": len(mesh.faces), "vertices": len(mesh.vertices), "volume_m3": float(mesh.volume),
-            "edge_length_mean": float(edges.mean()), "edge_length_std": float(edges.std())}
-
-    def meta(stage, record):
-        return provenance(stage=stage, object_id=object_id, params={}, inputs={}, gripper=gripper, record=record)
-
-    write_store(p["import"], {}, meta("import", {**mrec, "scale_to_m": 1.0, "units": "m",
-                                                 "source_file": f"{object_id}.stl", "source_sha256": "0" * 64}))
-    write_store(p["repair"], {"vertices": Array(np.asarray(mesh.vertices, np.float64), ("vertex", "xyz"), "m"),
-                              "faces": Array(np.asarray(mesh.faces, np.int32), ("face", "corner"))}, meta("repair", mrec))
-    write_store(p["decimate"], {}, meta("decimate", mrec))
+    meta = _write_mesh_stores(p, gripper, object_id, mesh, 1.0, "m")
     write_store(p["candidates"], {"object_from_gripper": Array(poses, ("candidate", "row", "col"), "m"),
                                   "width": Array(widths, ("candidate",), "m")}, meta("candidates", {"candidates": n}))
     write_store(p["collision_free"], {

@@ -15,6 +15,7 @@ store, so that ``audit`` replays such a trial as it ran.
 
 from __future__ import annotations
 
+import json
 from pathlib import Path
 
 import numpy as np
@@ -25,7 +26,7 @@ from ..errors import InputError
 from ..grippers import find_gripper, load_gripper
 from ..mesh.repair import repair
 from ..objects import SELF_DESCRIBING, load_mesh_file, metres_per_unit
-from ..store import Array, provenance, store_digest, write_store
+from ..store import Array, file_sha256, provenance, store_digest, write_store
 from .decompose import decompose, hull_arrays, read_surface
 from .protocol import ObjectModel, inertia_per_kg, object_mass
 from .robust import trials_for
@@ -120,7 +121,26 @@ def external_mesh(mesh_path: str | Path, scale: float, repair_params: dict, deco
     """The object as ``evaluate-grasps`` simulates it: import, repair and decompose, seeded by
     ``object_id`` (default: the mesh's name). Returns (repaired mesh, convex parts, the decompose
     record: the parts' distance to the surface and the representation the simulators get).
-    ``audit`` rebuilds it with the same call."""
+    ``audit`` rebuilds it with the same call. The last objects built are kept, keyed by the mesh
+    file's bytes and every argument, so that one process evaluating several grasp files on one
+    mesh (``graspfactory benchmark``'s seeds) repairs and decomposes it once; the caller must not
+    change what it gets."""
+    key = (file_sha256(mesh_path), float(scale), json.dumps(repair_params, sort_keys=True),
+           json.dumps(decompose_params, sort_keys=True), int(seed), object_id or Path(mesh_path).stem)
+    if key not in _BUILT:
+        _BUILT[key] = _build_mesh(mesh_path, scale, repair_params, decompose_params, seed, object_id)
+        while len(_BUILT) > 2:
+            _BUILT.pop(next(iter(_BUILT)))
+    return _BUILT[key]
+
+
+#: :func:`external_mesh`'s last objects, oldest first
+_BUILT: dict = {}
+
+
+def _build_mesh(mesh_path: str | Path, scale: float, repair_params: dict, decompose_params: dict, seed: int,
+                object_id: str | None = None):
+    """:func:`external_mesh`'s work, uncached."""
     object_id = object_id or Path(mesh_path).stem
     mesh, _ = load_mesh_file(mesh_path, scale, object_id)
     repaired, _ = repair(mesh, repair_params, object_id, seeds.int_seed_for(seed, object_id, "repair"),
