@@ -13,7 +13,9 @@
 #   results/dataset/{gripper}.zarr (+ .manifest.json)  the merged dataset and its artifact hashes
 #   results/dataset/stats/{gripper}/                   per-object table, summary, plots (also in --report)
 
-from snakemake.utils import min_version, validate
+from snakemake.utils import min_version
+
+from graspfactory.config import CONFIG_SCHEMA, validate
 
 min_version("9.0")
 
@@ -21,7 +23,9 @@ min_version("9.0")
 configfile: "config.yaml"
 
 
-validate(config, "workflow/graspfactory/schemas/config.schema.yaml")
+# The package's validator (the schema as package data, libyaml, defaults filled in place, a
+# one-line error naming the key): every job and every SLURM job step parses this file again.
+validate(config, CONFIG_SCHEMA, "config")
 
 
 include: "workflow/rules/common.smk"

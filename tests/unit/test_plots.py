@@ -169,3 +169,15 @@ def test_plots_written_and_byte_stable(tmp_path):
         assert (tmp_path / "a" / f).read_bytes() == (tmp_path / "b" / f).read_bytes()
     png = plt.imread(tmp_path / "a" / "success_rate.png")
     assert png.ndim == 3 and min(png.shape[:2]) > 300
+
+
+def test_the_density_curve_is_scipys_gaussian_kde():
+    """The stats' density curves: a Gaussian KDE with Scott's bandwidth, scipy's own in one
+    dimension, on a few samples and on many, spread or tight."""
+    from scipy.stats import gaussian_kde
+
+    rng = np.random.default_rng(5)
+    for v in (rng.normal(size=3), rng.lognormal(size=200), 1e-4 * rng.normal(size=40) + 2.0):
+        grid = np.linspace(v.min() - 1.0, v.max() + 1.0, 301)
+        want = gaussian_kde(v)(grid)
+        assert np.allclose(stats.gaussian_density(v, grid), want, rtol=1e-9, atol=1e-12 * want.max())

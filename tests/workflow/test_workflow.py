@@ -277,7 +277,12 @@ def test_the_mujoco_engine_runs_the_evaluate_stage_deterministically(second_run,
         cfg["evaluate"]["max_grasps"]["franka_panda"] = MUJOCO_EVALUATED
         (wd2 / "config.yaml").write_text(yaml.safe_dump(cfg))
         targets = [f"results/grasps/{g}/kingpin_nut/eval.zarr" for g in grippers]
-        run(["--cores", cores, "--forcerun", "evaluate", *targets], wd2)
+        untouched = {p: p.stat().st_mtime_ns for p in (wd2 / "results/grasps/franka_panda/wedge/eval.zarr/zarr.json",
+                                                        wd2 / "results/dataset/franka_panda.zarr/zarr.json")}
+        # the targets before --forcerun, whose list would take them as rule names (and then rerun
+        # every object's evaluate and the dataset)
+        run(["--cores", cores, *targets, "--forcerun", "evaluate"], wd2)
+        assert {p: p.stat().st_mtime_ns for p in untouched} == untouched  # only the targets ran
         stores[name] = {p: hashlib.sha256(f.read_bytes()).hexdigest() for t in targets
                         for f in sorted((wd2 / t).rglob("*")) if f.is_file() for p in [str(f.relative_to(wd2))]}
     assert stores["m1"] == stores["m2"] and stores["m2"]

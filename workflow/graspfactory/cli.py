@@ -52,11 +52,18 @@ def _version() -> str:
 
 
 def _params(args, section: str) -> tuple[dict, int]:
-    from .config import load_config
+    """The section's settings and the seed: ``--params`` and ``--seed`` as the rules pass them (the
+    Snakefile has validated the config and filled its defaults), else from ``--config`` or the
+    defaults. The config is read only where one of the two is missing: validating it took about
+    0.4 CPU-s, a quarter of a light stage's job."""
+    params = json.loads(args.params) if args.params else None
+    seed = getattr(args, "seed", None)
+    if params is None or seed is None:
+        from .config import load_config
 
-    cfg = load_config(args.config) if args.config else load_config()
-    params = json.loads(args.params) if args.params else cfg[section]
-    seed = args.seed if args.seed is not None else cfg["seed"]
+        cfg = load_config(args.config) if args.config else load_config()
+        params = cfg[section] if params is None else params
+        seed = cfg["seed"] if seed is None else seed
     return params, seed
 
 

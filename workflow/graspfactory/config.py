@@ -2,11 +2,12 @@
 
 The schemas are package data: their one source is ``workflow/graspfactory/schemas/*.yaml``, read
 with :mod:`importlib.resources`, so that an installed wheel validates exactly as a checkout does
-(the Snakefile validates its config against the same file, by its path in the repository).
+(the Snakefile validates its config with :func:`validate` against the same file).
 """
 
 from __future__ import annotations
 
+import copy
 import os
 from importlib.resources import files
 from importlib.resources.abc import Traversable
@@ -38,7 +39,7 @@ def _with_defaults(cls):
 
 
 def _copy(x):
-    return yaml.safe_load(yaml.safe_dump(x))
+    return copy.deepcopy(x)  # a default is plain YAML data: lists, dicts, scalars
 
 
 DefaultFillingValidator = _with_defaults(Draft202012Validator)
@@ -47,7 +48,16 @@ DefaultFillingValidator = _with_defaults(Draft202012Validator)
 def load_schema(path: str | os.PathLike | Traversable) -> dict:
     """A schema, from a path or a package resource (:data:`CONFIG_SCHEMA`, ...)."""
     text = path.read_text() if isinstance(path, Traversable) else Path(path).read_text()
-    return yaml.safe_load(text)
+    return _yaml_load(text)
+
+
+#: libyaml's safe loader where PyYAML was built with it (the wheels are): the same documents, read
+#: about ten times faster than by the pure-Python loader (the config schema: 0.3 CPU-s in every job)
+_SAFE_LOADER = getattr(yaml, "CSafeLoader", yaml.SafeLoader)
+
+
+def _yaml_load(text):
+    return yaml.load(text, Loader=_SAFE_LOADER)
 
 
 def _violation(e) -> str:
@@ -94,7 +104,7 @@ def load_config(path: str | os.PathLike | None = None, overrides: dict | None = 
     cfg: dict = {}
     if path is not None:
         with open(path) as f:
-            cfg = yaml.safe_load(f) or {}
+            cfg = _yaml_load(f.read()) or {}
     if overrides:
         cfg.update(overrides)
     return validate(cfg, CONFIG_SCHEMA, f"config {path or '<defaults>'}")

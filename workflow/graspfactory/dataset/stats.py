@@ -176,11 +176,19 @@ def _clean(x: np.ndarray, log: bool) -> np.ndarray:
     return np.log10(x) if log else x
 
 
+def gaussian_density(v: np.ndarray, grid: np.ndarray) -> np.ndarray:
+    """A Gaussian kernel density estimate of the samples ``v`` (1-D) on ``grid``, with Scott's
+    bandwidth (the sample standard deviation times n^(-1/5)): what ``scipy.stats.gaussian_kde``
+    gives in one dimension, without importing scipy.stats (about 1 CPU-s in every stats job)."""
+    v = np.asarray(v, dtype=np.float64)
+    h = float(np.std(v, ddof=1)) * len(v) ** (-0.2)
+    z = (np.asarray(grid, dtype=np.float64)[:, None] - v[None, :]) / h
+    return np.exp(-0.5 * z * z).sum(axis=1) / (len(v) * h * np.sqrt(2.0 * np.pi))
+
+
 def _density(ax, x: np.ndarray, label: str, log: bool, span: tuple[float, float], color: str) -> None:
     """A Gaussian KDE of ``x`` over ``span`` (log10 units where ``log``), and, for a few values, a
     tick per value at the foot of the axes (a curve through 13 points says less than the 13 points)."""
-    from scipy.stats import gaussian_kde
-
     v = _clean(x, log)
     if len(v) == 0:
         return
@@ -189,7 +197,7 @@ def _density(ax, x: np.ndarray, label: str, log: bool, span: tuple[float, float]
         ax.axvline(10 ** v[0] if log else v[0], color=color, label=label)
     else:
         grid = np.linspace(span[0], span[1], 256)
-        ax.plot(10 ** grid if log else grid, gaussian_kde(v)(grid), color=color, label=label)
+        ax.plot(10 ** grid if log else grid, gaussian_density(v, grid), color=color, label=label)
     if len(v) <= _RUG_MAX:
         ax.plot(10 ** v if log else v, np.full(len(v), 0.03), "|", color=color, ms=7, mew=0.8,
                 transform=ax.get_xaxis_transform(), clip_on=False)
