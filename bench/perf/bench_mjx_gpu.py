@@ -78,7 +78,9 @@ def prepare(results: Path, objects: list[str], grippers: list[str], gpu_dir: Pat
             params = dict(meta["params"], engine="mjx")
             a = read_arrays(store)
             obj = object_model(str(results / "objects" / oid / "convex.zarr"), None, params)
-            poses, widths, trials = stored_trials(a)
+            poses, widths, trials, blocked = stored_trials(a, gripper)
+            keep = np.flatnonzero(~blocked)  # a trial stopped with nothing between the pads is not simulated
+            poses, widths, trials = poses[keep], widths[keep], [trials[i] for i in keep]
             out = mujoco.simulate_batch(obj, gripper, poses, widths, params, protocol_for(params, gripper),
                                         trials=trials)
             path = gpu_dir / f"{gname}_{oid}.npz"

@@ -53,6 +53,7 @@ from _common import OUT, RESULTS, parse, smoke_results, table, write_json  # noq
 
 from graspfactory.grippers import load_gripper  # noqa: E402
 from graspfactory.physics.audit import stored_trials  # noqa: E402
+from graspfactory.physics.protocol import not_simulated_collision  # noqa: E402
 from graspfactory.physics.engines import engine  # noqa: E402
 from graspfactory.physics.labels import FAILURES  # noqa: E402
 from graspfactory.physics.stages import object_model, protocol_for  # noqa: E402
@@ -110,10 +111,14 @@ def default_objects(results: Path, objects, max_grasps: int | None, mjx_objects,
             n = len(a["success"]) if max_grasps is None else min(max_grasps, len(a["success"]))
             k = a["trial_success"].shape[1]
             obj = object_model(str(results / "objects" / oid / "convex.zarr"), None, params)
-            poses, widths, trials = stored_trials(a, n)
+            poses, widths, trials, blocked = stored_trials(a, gripper, n)
             protocol = protocol_for(params, gripper)
             c0 = time.process_time()
-            out = mj.simulate_batch(obj, gripper, poses, widths, params, protocol, trials=trials, workers=1)
+            run = np.flatnonzero(~blocked)  # a trial stopped with nothing between the pads is not simulated
+            out = [not_simulated_collision() for _ in trials]
+            for i, o in zip(run, mj.simulate_batch(obj, gripper, poses[run], widths[run], params, protocol,
+                                                   trials=[trials[i] for i in run], workers=1)):
+                out[i] = o
             cpu = time.process_time() - c0
             stats = dict(mj.last_run)
             ts = np.array([o.success for o in out]).reshape(n, k)

@@ -17,7 +17,7 @@ score here; the table's model below was, in part (the README says how).
 The objects stood on a table. Each gets it as a support plane (``table_plane``: the layout's
 up axis, through the object's lowest vertex). A trial whose hand, with its own pose error, would
 start below it starts where its approach meets the table, as the real hand moving in along its
-approach stopped there (``--table stop``, the default; ``stages.support_starts``), or is an
+approach stopped there (``--table stop``, the default; ``stages.trial_starts``), or is an
 ``initial_collision`` (``--table collision``); the table is checked at the start only (see
 ``physics.protocol``). ``--table none`` leaves it out, as the figures before it did. The
 collision model came first; the stop model replaced it as the default after its figures were
@@ -84,7 +84,7 @@ from graspfactory.grippers import load_gripper  # noqa: E402
 from graspfactory.mesh.decimate import quadric_decimate  # noqa: E402
 from graspfactory.physics.external import external_mesh, external_object  # noqa: E402
 from graspfactory.physics.robust import trials_for  # noqa: E402
-from graspfactory.physics.stages import SUPPORT_MODES, evaluate_robust, representation_record, support_starts  # noqa: E402
+from graspfactory.physics.stages import SUPPORT_MODES, evaluate_robust, representation_record, trial_starts  # noqa: E402
 
 REPO = Path(__file__).resolve().parents[2]
 DEFAULT = REPO.parent / "shared" / "validation" / "graspa"
@@ -275,7 +275,7 @@ def main(argv: list[str] | None = None):
         mode = SUPPORT_MODES[0] if args.table == "none" else args.table  # (no plane: the mode is not used)
         labels = evaluate_robust(obj, panda, poses, widths, params, trials, args.threads, support=planes, support_mode=mode)
         if planes is not None:
-            st = support_starts(obj, panda, poses, widths, params, trials, planes, mode)
+            st = trial_starts(obj, panda, poses, widths, params, trials, planes, mode)
             k = len(trials[0])
             d["below_table_mm"][sel] = 1e3 * st.depth.reshape(-1, k)[:, 0]  # the nominal hand's
             d["table_shift_mm"][sel] = 1e3 * st.shift.reshape(-1, k)[:, 0]

@@ -80,9 +80,10 @@ def test_audit_replays_a_trial_from_the_settings_the_store_holds(panda, params):
     assert a["trial_mean_contact_force"][0, 1] == labels[0].outcomes[1].mean_contact_force
     # the batch the benches replay: every trial of each grasp, grasp by grasp, nominal first
     a.update(object_from_gripper=face_grasp(panda, 0.05)[None], width=np.array([0.05]))
-    poses, widths, trials = stored_trials(a)
-    assert trials == [NOMINAL, t] and widths.tolist() == [0.05, 0.05]
-    assert np.array_equal(poses, np.repeat(a["object_from_gripper"], 2, axis=0))
+    poses, widths, trials, blocked = stored_trials(a, panda)
+    assert trials == [NOMINAL, t] and widths.tolist() == [0.05, 0.05] and not blocked.any()
+    assert np.array_equal(poses, np.repeat(a["object_from_gripper"], 2, axis=0))  # both reached their poses
+    assert a["trial_approach_stop"].tolist() == [[0.0, 0.0]]
 
 
 def test_p_counts_the_trials_and_the_threshold_makes_the_label(robotiq, params):
@@ -147,7 +148,7 @@ def _straddling_table(panda, params, obj, pose, width, normal=(0.0, 0.0, -1.0)):
     tol = params["penetration_tolerance"]
     for g in range(50):
         trials = trials_for(params, 0, "box", panda.name, [g])
-        st = stages.support_starts(obj, panda, pose[None], np.array([width]), params, trials, plane[None], "collision")
+        st = stages.trial_starts(obj, panda, pose[None], np.array([width]), params, trials, plane[None], "collision")
         if (st.depth > tol).any() and (st.depth <= tol).sum() >= 2:
             return plane, trials, st.depth
     pytest.fail("no grasp index among 50 gives a mixed set of trials")
@@ -157,6 +158,7 @@ def test_a_hand_that_would_start_in_the_table_is_an_initial_collision_in_collisi
     """``support_mode="collision"``: the trials whose pose error puts a finger more than
     ``penetration_tolerance`` into the table are ``initial_collision`` and never reach the
     engine; the others are simulated exactly as without the plane."""
+    params = {**params, "approach": {**params["approach"], "enabled": False}}  # the table alone (the part's: test_approach.py)
     from graspfactory.physics import stages
 
     obj, width = box_model(), 0.05
@@ -189,6 +191,7 @@ def test_a_hand_that_would_start_in_the_table_stops_where_its_approach_meets_it(
     starts moved back along its own approach until it touches it, and is simulated from there;
     the others as without the plane; a hand whose approach leads out of the plane (it would
     have come through the table) is an ``initial_collision``."""
+    params = {**params, "approach": {**params["approach"], "enabled": False}}  # the table alone (the part's: test_approach.py)
     from graspfactory.physics import stages
     from graspfactory.physics.protocol import below_support, open_width
 
@@ -196,7 +199,7 @@ def test_a_hand_that_would_start_in_the_table_stops_where_its_approach_meets_it(
     pose = face_grasp(panda, width)
     # a table the approach meets at 0.5 rad from its normal
     tilted, trials, _ = _straddling_table(panda, params, obj, pose, width, (0.0, np.sin(0.5), -np.cos(0.5)))
-    st = stages.support_starts(obj, panda, pose[None], np.array([width]), params, trials, tilted[None], "stop")
+    st = stages.trial_starts(obj, panda, pose[None], np.array([width]), params, trials, tilted[None], "stop")
     moved = st.shift > 0
     assert moved.any() and (~moved).any() and not st.blocked.any()
     opened = open_width(panda, width, params)
@@ -217,7 +220,7 @@ def test_a_hand_that_would_start_in_the_table_stops_where_its_approach_meets_it(
     assert [repr(outcome_dict(o)) for o in labels.outcomes] == [repr(outcome_dict(f.outcomes[0])) for f in free]
     # a plane the approach leads out of: the hand came through the table
     out = np.array([0.0, 0.0, 1.0, 0.2])  # its normal along the approach, the whole hand below it
-    st = stages.support_starts(obj, panda, pose[None], np.array([width]), params, trials, out[None], "stop")
+    st = stages.trial_starts(obj, panda, pose[None], np.array([width]), params, trials, out[None], "stop")
     assert st.blocked.all() and not st.shift.any()
     # an approach 10 degrees off the table's plane would slide along it, not stop: blocked too
     # (one plane for every grasp, (4,), is the same as one per grasp)
@@ -225,9 +228,9 @@ def test_a_hand_that_would_start_in_the_table_stops_where_its_approach_meets_it(
     graze, _, _ = _straddling_table(panda, params, obj, pose, width, (0.0, np.sin(a), -np.cos(a)))
     graze = graze + [0, 0, 0, 0.01]  # every hand 1 cm into it
     two = [trials[0], trials[0]]
-    one = stages.support_starts(obj, panda, np.stack([pose, pose]), np.full(2, width), params, two, graze, "stop")
-    per = stages.support_starts(obj, panda, np.stack([pose, pose]), np.full(2, width), params, two,
+    one = stages.trial_starts(obj, panda, np.stack([pose, pose]), np.full(2, width), params, two, graze, "stop")
+    per = stages.trial_starts(obj, panda, np.stack([pose, pose]), np.full(2, width), params, two,
                                 np.stack([graze, graze]), "stop")
     assert one.blocked.all() and not one.shift.any() and np.array_equal(one.depth, per.depth)
     with pytest.raises(ValueError, match="one each per grasp"):
-        stages.support_starts(obj, panda, np.stack([pose, pose]), np.full(2, width), params, trials, graze, "stop")
+        stages.trial_starts(obj, panda, np.stack([pose, pose]), np.full(2, width), params, trials, graze, "stop")

@@ -49,19 +49,11 @@ def wilson_interval(successes: int, n: int, z: float = Z95) -> tuple[float, floa
     return (0.0 if k == 0 else max(0.0, centre - half), 1.0 if k == n else min(1.0, centre + half))
 
 
-def approach_collides(mesh, gripper: Gripper, poses: np.ndarray, widths: np.ndarray,
-                      collide_params: dict) -> np.ndarray | None:
-    """HOOK for the approach check (issue 30, being built elsewhere): which grasps the hand cannot
-    reach along its approach without meeting the part, (n,) bool. Not built yet, so None: until it
-    is, :func:`collides` is ``collide``'s verdict alone. When it lands, call it here and every
-    caller (the benchmark's collision rate, the prior baseline's filter) counts it."""
-    return None
-
-
 def collides(mesh, gripper: Gripper, poses: np.ndarray, widths: np.ndarray, collide_params: dict) -> np.ndarray:
     """(n,) bool: the prediction collides with the part, by the collide stage's own check
     (:func:`graspfactory.grasps.collide.collide` at the dataset's ``collide.clearance``) and the
-    approach check (:func:`approach_collides`, a hook until issue 30 lands).
+    approach check where the dataset's ``collide.approach`` is on
+    (:func:`~graspfactory.grasps.collide.blocked_on_approach`: the hand meets the part on its way in).
 
     Parameters
     ----------
@@ -69,13 +61,15 @@ def collides(mesh, gripper: Gripper, poses: np.ndarray, widths: np.ndarray, coll
     poses : (n, 4, 4) float64 ``object_from_gripper``
     widths : (n,) float64 openings (m)
     """
-    from ..grasps.collide import collide  # python-fcl, which the metrics need only here
+    from ..grasps.collide import blocked_on_approach, collide  # python-fcl, which the metrics need only here
 
-    hits, _ = collide(mesh, gripper, np.asarray(poses, np.float64), np.asarray(widths, np.float64),
-                      float(collide_params["clearance"]))
-    out = hits != 0
-    approach = approach_collides(mesh, gripper, poses, widths, collide_params)
-    return out if approach is None else out | np.asarray(approach, bool)
+    poses, widths = np.asarray(poses, np.float64), np.asarray(widths, np.float64)
+    clearance = float(collide_params["clearance"])
+    out = collide(mesh, gripper, poses, widths, clearance)[0] != 0
+    if collide_params.get("approach", False):
+        free = np.flatnonzero(~out)
+        out[free] = blocked_on_approach(mesh, gripper, poses[free], widths[free], clearance)
+    return out
 
 
 def coverage(reference_poses: np.ndarray, reference_widths: np.ndarray, predicted_poses: np.ndarray,

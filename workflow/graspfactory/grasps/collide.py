@@ -90,3 +90,19 @@ def collide(mesh: trimesh.Trimesh, gripper: Gripper, object_from_gripper: np.nda
         if fcl.collide(part, obj, request, fcl.CollisionResult()):
             hits[i] |= np.uint32(1 << j)
     return hits, names
+
+
+def blocked_on_approach(mesh: trimesh.Trimesh, gripper: Gripper, object_from_gripper: np.ndarray,
+                        widths: np.ndarray, clearance: float) -> np.ndarray:
+    """(n,) bool: the hand, open as :func:`collide` checks it (the grasp width plus ``clearance``
+    per side, at most ``max_width``), meets the repaired mesh somewhere on its way in along its
+    approach from behind the part (:func:`~graspfactory.grasps.approach.reaches`), its pose
+    included."""
+    from .approach import Solid, reaches
+
+    n = len(widths)
+    if n == 0:
+        return np.zeros(0, dtype=bool)
+    openings = np.minimum(np.asarray(widths, dtype=np.float64) + 2.0 * float(clearance), gripper.max_width)
+    solid = Solid(np.asarray(mesh.vertices, dtype=np.float64), np.asarray(mesh.faces))
+    return ~reaches(solid, gripper, np.asarray(object_from_gripper, dtype=np.float64), openings)

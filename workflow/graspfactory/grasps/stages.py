@@ -59,25 +59,37 @@ def run_sample(repaired: str, decimated: str, gripper_dir: str, object_id: str, 
 
 def run_collide(candidates: str, mesh_store: str, gripper_dir: str, object_id: str, out: str,
                 params: dict, config_seed: int) -> dict:
-    from .collide import collide  # here: python-fcl and trimesh, which the cluster stage needs none of
+    from .collide import blocked_on_approach, collide  # here: python-fcl and trimesh, which the cluster stage needs none of
 
     gripper = load_gripper(gripper_dir)
 
     def compute():
         a = read_arrays(candidates)
-        hits, names = collide(read_mesh(mesh_store), gripper, a["object_from_gripper"], a["width"],
-                              params["clearance"])
+        mesh = read_mesh(mesh_store)
+        hits, names = collide(mesh, gripper, a["object_from_gripper"], a["width"], params["clearance"])
         free = hits == 0
+        # of the grasps free at their pose, those the hand cannot reach along its approach
+        on_approach = np.zeros(len(hits), dtype=bool)
+        if params["approach"]:
+            idx = np.flatnonzero(free)
+            on_approach[idx] = blocked_on_approach(mesh, gripper, a["object_from_gripper"][idx], a["width"][idx],
+                                                   params["clearance"])
+        free &= ~on_approach
         kept = {k: v[free] for k, v in a.items()}
         arrays = candidate_arrays(kept)
         arrays["candidate_index"] = Array(np.nonzero(free)[0].astype(np.int64), ("grasp",), None,
                                           {"description": "index into candidates.zarr"})
         arrays["rejected/candidate_index"] = Array(np.nonzero(~free)[0].astype(np.int64), ("dropped",))
         arrays["rejected/parts"] = Array(hits[~free], ("dropped",), None,
-                                         {"description": "bit mask of colliding parts", "bits": names})
+                                         {"description": "bit mask of the parts colliding at the pose (0: the pose "
+                                                         "is free, the path in is not)", "bits": names})
+        arrays["rejected/on_approach"] = Array(on_approach[~free], ("dropped",), None,
+                                               {"description": "free at its pose, but the hand meets the part on its "
+                                                               "way in along its approach"})
         per_part = {name: int(((hits >> j) & 1).sum()) for j, name in enumerate(names)}
         record = {"candidates": int(len(hits)), "collision_free": int(free.sum()),
-                  "dropped": int((~free).sum()), "dropped_by_part": per_part, "part_names": names}
+                  "dropped": int((~free).sum()), "dropped_by_part": per_part, "part_names": names,
+                  "dropped_on_approach": int(on_approach.sum())}
         return arrays, record
 
     return run_stage(out=out, stage="collide", object_id=object_id, params=params, gripper=gripper.name,

@@ -15,7 +15,7 @@ from .labels import FAILURES
 from .record import Recorder
 from .protocol import not_simulated_collision
 from .robust import NOMINAL, Trial
-from .stages import TRIAL_FIGURES, evaluate_grasps, object_model, support_starts
+from .stages import TRIAL_FIGURES, evaluate_grasps, object_model, stopped_base, trial_starts
 
 log = logging.getLogger("graspfactory")
 
@@ -72,16 +72,26 @@ def stored_trial(a: dict, grasp: int, trial: int) -> Trial:
                  tuple(float(v) for v in a["trial_rotation"][grasp, trial]))
 
 
-def stored_trials(a: dict, n: int | None = None) -> tuple[np.ndarray, np.ndarray, list[Trial]]:
+def stored_trials(a: dict, gripper, n: int | None = None) -> tuple[np.ndarray, np.ndarray, list[Trial], np.ndarray]:
     """Every stored trial of the first ``n`` grasps (all without), grasp by grasp, the nominal
-    trial first: their poses, widths and :class:`Trial` s, as an engine's batch takes them."""
+    trial first, as an engine's batch takes them: their start poses (each grasp's pose, moved back
+    along its approach by the trial's stored ``trial_approach_stop``, as ``trial_starts`` put it),
+    widths and :class:`Trial` s, and which trials were not simulated (they stopped with nothing
+    between the pads: stored as ``initial_collision``)."""
     if "support" in a:
         raise InputError("this store's grasps stood on a table (evaluate-grasps' support): its trials start where "
-                         "stages.support_starts puts them, which this batch does not yet apply")
+                         "stages.trial_starts puts them against it; audit replays them one by one")
     n = len(a["width"]) if n is None else int(n)
     k = a["trial_success"].shape[1] if "trial_success" in a else 1
     trials = [stored_trial(a, i, j) for i in range(n) for j in range(k)]
-    return np.repeat(a["object_from_gripper"][:n], k, axis=0), np.repeat(a["width"][:n], k), trials
+    poses, widths = np.repeat(a["object_from_gripper"][:n], k, axis=0), np.repeat(a["width"][:n], k)
+    stop = a["trial_approach_stop"][:n].reshape(-1) if "trial_approach_stop" in a else np.zeros(len(trials))
+    blocked = np.zeros(len(trials), dtype=bool)
+    if "trial_failure" in a:
+        blocked = (stop > 0) & (a["trial_failure"][:n].reshape(-1) == FAILURES.index("initial_collision"))
+    poses = np.array([stopped_base(p, t, gripper, float(w), float(s)) for p, t, w, s in zip(poses, trials, widths, stop)]) \
+        if len(trials) else poses
+    return poses, widths, trials, blocked
 
 
 def audit(eval_path: str, grasp: int, gripper_dir: str | None = None, out: str | None = None,
@@ -118,11 +128,14 @@ def audit(eval_path: str, grasp: int, gripper_dir: str | None = None, out: str |
         obj = object_model(str(convex), str(mesh_store), params)
     t = stored_trial(a, grasp, trial)
     width = float(a["width"][grasp])
-    pose, blocked = a["object_from_gripper"][grasp], False
-    if "support" in a:
-        # the table the object stood on (evaluate-grasps): where this trial's hand started against it
-        st = support_starts(obj, gripper, pose[None], np.array([width]), params, [[t]], a["support"][grasp][None])
-        pose, blocked = st.poses[0], bool(st.blocked[0])
+    # where this trial's hand started: come in along its approach (and, for evaluate-grasps, against the
+    # table the object stood on), found again as the evaluation found it
+    support = a["support"][grasp][None] if "support" in a else None
+    st = trial_starts(obj, gripper, a["object_from_gripper"][grasp][None], np.array([width]), params, [[t]], support)
+    pose, blocked, stop = st.poses[0], bool(st.blocked[0]), float(st.stop[0])
+    if "trial_approach_stop" in a and abs(stop - float(a["trial_approach_stop"][grasp, trial])) > 1e-9:
+        log.warning("audit: the hand now stops %.4f m short of the pose, the store says %.4f m", stop,
+                    float(a["trial_approach_stop"][grasp, trial]))
     o = not_simulated_collision() if blocked else \
         evaluate_grasps(obj, gripper, pose[None], np.array([width]), params, keep_trajectory=True, trials=[t])[0]
     if "trial_success" in a:

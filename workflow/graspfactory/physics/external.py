@@ -9,7 +9,7 @@ through our import, repair and decompose first, as in the workflow.
 A grasp set from a real scene can give the table its object stood on: ``support`` in the
 ``.npz``, (4,) or (n, 4), the plane [nx, ny, nz, d] in the object frame (the unit normal pointing
 away from the table; a point x is above it where n.x >= d). A trial whose hand would start below
-it starts where its approach meets it (``stages.support_starts``); the plane goes into the
+it starts where its approach meets it (``stages.trial_starts``); the plane goes into the
 store, so that ``audit`` replays such a trial as it ran.
 """
 
@@ -31,7 +31,7 @@ from .decompose import decompose, hull_arrays, read_surface
 from .protocol import ObjectModel, inertia_per_kg, object_mass
 from .robust import trials_for
 from .stages import (SUPPORT_MODES, evaluate_robust, parts_figures, protocol_for, representation_record, robust_arrays,
-                     robust_summary, support_starts)
+                     robust_summary, trial_starts)
 
 
 def read_grasp_file(path: str | Path, max_width: float) -> dict:
@@ -219,8 +219,9 @@ def evaluate_external(*, grasps: str | Path, mesh: str | Path, gripper: str | Pa
         arrays["support"] = Array(support, ("grasp", "plane"), None,
                                   {"mode": SUPPORT_MODES[0], "description": "the table the object stood on, object frame: "
                                    "[nx, ny, nz, d], above where n.x >= d"})
-        st = support_starts(obj, gripper, g["poses"][:n], g["widths"][:n], params, trials, support)
-        summary["support"] = {"trials_moved": int((st.shift > 0).sum()), "trials_blocked": int(st.blocked.sum()),
+        st = trial_starts(obj, gripper, g["poses"][:n], g["widths"][:n], params, trials, support)
+        summary["support"] = {"trials_moved": int((st.shift > 0).sum()),
+                              "trials_blocked": int((st.blocked & (st.depth > params["penetration_tolerance"])).sum()),
                               "trials": int(len(st.shift))}
     summary.update({"mass_kg": float(obj.mass), "friction": params["friction"], **representation_record(obj, params),
                     **parts_figures(parts_record)})

@@ -8,16 +8,20 @@ Protocol (paper Section 3.3, Algorithm 1 step 3), for one grasp in a fresh scene
    down (anti-parallel): the hand comes from above, as a robot picking an object up, and gravity
    pulls the object out of the hand. (With the approach pointing up, gravity would push a slipping
    object onto the palm and labels would say little.) The start TCP is the world origin.
-2. The hand starts open to the grasp width plus ``open_clearance`` per side (the opening ``collide``
-   checked). If the object overlaps the hand beyond ``penetration_tolerance`` after the first
-   step: ``initial_collision``, however deep the overlap (a start inside the part is a collision,
-   not an instability), checked before the instability bounds below. Where the scene has a
-   support plane (a table the object stood on: real-robot sets give one, the pipeline's CAD
-   objects none), a hand that would start below it (:func:`below_support`) starts where its
-   approach meets the plane instead, as a real hand moving in along its approach stops at the
-   table (``stages.support_starts``; or, in its ``"collision"`` mode, it is an
-   ``initial_collision``). The plane is checked at the start only: it is not a body of the
-   simulation (the protocol's gravity and lift follow the approach, not the table's normal).
+2. The hand comes in open (to the grasp width plus ``open_clearance`` per side, the opening
+   ``collide`` checked) along its approach from behind the part, and starts where it first meets
+   the part (as the engine simulates it) or a support plane, ``approach.stop_gap`` before the
+   contact: a real hand moving in along its approach stops where it meets things
+   (``stages.trial_starts``, :mod:`graspfactory.grasps.approach`; each trial's stop distance is
+   stored). Where it stopped with nothing of the part between its pads, it cannot grasp: an
+   ``initial_collision``, not simulated. A support plane is a table the object stood on
+   (real-robot sets give one, the pipeline's CAD objects none): a hand that would start below it
+   (:func:`below_support`) starts where its approach meets the plane instead (or, in its
+   ``"collision"`` mode, it is an ``initial_collision``); the plane is not a body of the
+   simulation (the protocol's gravity and lift follow the approach, not the table's normal). If
+   the object still overlaps the hand beyond ``penetration_tolerance`` after the first step:
+   ``initial_collision``, however deep the overlap (a start inside the part is a collision, not an
+   instability), checked before the instability bounds below.
 3. Close: the finger drive targets ramp past the closed limit over ``close_time``, force-limited to
    the gripper's ``closing_force``; gravity is off for the object meanwhile. Closing ends when the
    grip is set: both pads touch and every finger drive has been at its force limit for

@@ -124,6 +124,9 @@ class RobustLabel:
 
     trials: list[Trial]
     outcomes: list  # Outcome per trial; outcomes[0] is the nominal trial's
+    #: m per trial: how far short of its pose, along its approach, the hand started (the first
+    #: contact on its way in, with the stop gap; 0 where it reached its pose)
+    stops: list = dataclasses.field(default_factory=list)
 
     @property
     def probability(self) -> float:

@@ -18,7 +18,7 @@ from .engines import EngineModelError, engine, engine_info, engine_name
 from .labels import FAILURES
 from .protocol import (MOTION, ObjectModel, Outcome, below_support, not_simulated_collision, object_mass,
                        open_width, per_gripper, phase_names)
-from .robust import RobustLabel, apply, settings, trials_for
+from .robust import RobustLabel, apply, pose_delta, settings, trials_for
 
 LABEL_FIELDS = ("failure_phase", "failure_time", "closed_width", "slip_translation", "slip_rotation",
                 *MOTION, "contact_duration", "mean_contact_force")
@@ -109,78 +109,129 @@ MIN_APPROACH_COS = float(np.cos(np.radians(75.0)))
 
 
 @dataclass
-class SupportStarts:
-    """Where each trial's hand starts against its grasp's support plane, per trial in grasp-major
-    order: the base pose handed to the engine (which still applies the trial's own pose error),
-    whether the trial is an ``initial_collision`` without simulating, how far below the plane
-    the hand would have started (m) and how far it was moved back along its approach (m)."""
+class Starts:
+    """Where each trial's hand starts, per trial in grasp-major order: the base pose handed to the
+    engine (which still applies the trial's own pose error), whether the trial is an
+    ``initial_collision`` without simulating, how far below the support plane the hand would have
+    been at its pose (m, 0 without one), how far the plane alone moved it back (m), and how far
+    short of its pose, along its approach, it stopped (m: the first contact with the part or the
+    plane on its way in, plus ``stop_gap``; 0 where it reaches its pose)."""
 
     poses: np.ndarray
     blocked: np.ndarray
     depth: np.ndarray
     shift: np.ndarray
+    stop: np.ndarray
 
 
-def support_starts(obj: ObjectModel, gripper: Gripper, poses: np.ndarray, widths: np.ndarray, params: dict,
-                   trials: list[list], support: np.ndarray, mode: str = SUPPORT_MODES[0]) -> SupportStarts:
-    """Each trial's start against its grasp's support plane (``support[i]``, a table the object
-    stood on; :func:`~.protocol.below_support`), with the trial's own pose error and grip.
+def approach_settings(params: dict) -> dict:
+    """``evaluate.approach`` with its defaults (off for settings from before it: a store's params
+    without the key are replayed as they were made)."""
+    return {"enabled": False, "stop_gap": 5e-4, "resolution": 1e-4, **(params.get("approach") or {})}
 
-    ``mode`` ``"stop"``: a hand that would start below the plane is moved back along its approach
-    until it touches it, as a real hand moving along its approach stops where it meets the table,
-    and is simulated from there; one whose approach meets the plane within 15 degrees of it
-    (:data:`MIN_APPROACH_COS`) or leads out of it (it would have come through the table) is an
-    ``initial_collision`` when it starts deeper than ``penetration_tolerance``. ``"collision"``:
-    any hand that starts below it beyond ``penetration_tolerance`` is an ``initial_collision``.
-    ``support``: (4,) for every grasp or (n, 4), one per grasp."""
+
+def trial_starts(obj: ObjectModel, gripper: Gripper, poses: np.ndarray, widths: np.ndarray, params: dict,
+                 trials: list[list], support: np.ndarray | None = None, mode: str = SUPPORT_MODES[0]) -> Starts:
+    """Each trial's start, with the trial's own pose error and grip: the hand comes in open along
+    its approach and stops where it first meets the part (``evaluate.approach``;
+    :mod:`~graspfactory.grasps.approach`, against what the engine simulates) or a support plane
+    (``support[i]``, a table the object stood on; :func:`~.protocol.below_support`).
+
+    The part: a hand whose path meets it starts ``stop_gap`` before that first contact and closes
+    from there; where nothing of the part then lies between its pads (it met the part with a
+    fingertip or the palm before the pads straddled anything), it cannot grasp: an
+    ``initial_collision``, not simulated.
+
+    The plane, ``mode`` ``"stop"``: a hand that would start below it is moved back along its
+    approach until it touches it, and is simulated from there; one whose approach meets the plane
+    within 15 degrees of it (:data:`MIN_APPROACH_COS`) or leads out of it (it would have come
+    through the table) is an ``initial_collision`` when it starts deeper than
+    ``penetration_tolerance``. ``"collision"``: any hand that starts below it beyond
+    ``penetration_tolerance`` is an ``initial_collision``. ``support``: (4,) for every grasp or
+    (n, 4), one per grasp, or None."""
     if mode not in SUPPORT_MODES:
         raise ValueError(f"support mode {mode!r}: one of {SUPPORT_MODES}")
     n_grasps = len(poses)
     if not (len(trials) == len(widths) == n_grasps):
         raise ValueError(f"{n_grasps} poses, {len(widths)} widths and {len(trials)} trial lists: one each per grasp")
-    support = np.broadcast_to(np.asarray(support, dtype=np.float64), (n_grasps, 4))
-    flat = [(t, p, float(w), pl) for ts, p, w, pl in zip(trials, poses, widths, support, strict=True) for t in ts]
+    flat = [(t, p, float(w)) for ts, p, w in zip(trials, poses, widths, strict=True) for t in ts]
     n = len(flat)
     if not n:
-        return SupportStarts(np.zeros((0, 4, 4)), np.zeros(0, bool), np.zeros(0), np.zeros(0))
-    starts = [apply(t, obj, gripper, p, w, params) for t, p, w, _ in flat]
+        return Starts(np.zeros((0, 4, 4)), np.zeros(0, bool), np.zeros(0), np.zeros(0), np.zeros(0))
+    starts = [apply(t, obj, gripper, p, w, params) for t, p, w in flat]
     T = np.array([st[2] for st in starts])  # the trial's hand pose, its pose error applied
-    planes = np.array([f[3] for f in flat])
-    depth = below_support(gripper, T, np.array([open_width(st[1], f[2], st[3]) for st, f in zip(starts, flat)]), planes)
+    opened = np.array([open_width(st[1], f[2], st[3]) for st, f in zip(starts, flat)])
     base = np.array([f[1] for f in flat])
     tol = float(params["penetration_tolerance"])
-    if mode == "collision":
-        return SupportStarts(base, depth > tol, depth, np.zeros(n))
-    # how fast the hand sinks into the plane per metre along its approach (gripper z)
-    toward = -np.einsum("ni,ni->n", planes[:, :3], T[:, :3, 2])
-    moved = (depth > 0) & (toward >= MIN_APPROACH_COS)
-    shift = np.where(moved, depth / np.where(moved, toward, 1.0), 0.0)
+    depth, shift, blocked = np.zeros(n), np.zeros(n), np.zeros(n, dtype=bool)
+    if support is not None:
+        planes = np.repeat(np.broadcast_to(np.asarray(support, dtype=np.float64), (n_grasps, 4)),
+                           [len(ts) for ts in trials], axis=0)
+        depth = below_support(gripper, T, opened, planes)
+        if mode == "collision":
+            blocked = depth > tol
+        else:
+            # how fast the hand sinks into the plane per metre along its approach (gripper z)
+            toward = -np.einsum("ni,ni->n", planes[:, :3], T[:, :3, 2])
+            moved = (depth > 0) & (toward >= MIN_APPROACH_COS)
+            shift = np.where(moved, depth / np.where(moved, toward, 1.0), 0.0)
+            blocked = (depth > tol) & ~moved
+    ap = approach_settings(params)
+    part = np.zeros(n)
+    solid = None
+    if ap["enabled"]:
+        from ..grasps.approach import Solid, stops
+
+        solid = Solid.of_model(obj, bool(getattr(engine(engine_name(params)), "EXACT_SURFACE", False)))
+        part = stops(solid, gripper, T, opened, float(ap["resolution"]))
+    stop = np.maximum(shift, part)
+    stop = np.where(part > 0, stop + float(ap["stop_gap"]), stop)
     out = base.copy()
-    for i in np.flatnonzero(moved):
-        # the engine starts the hand at base @ D (D: the trial's pose error); base' @ D = T @ S
-        S = np.eye(4)
-        S[2, 3] = -shift[i]
-        D = np.linalg.inv(base[i]) @ T[i]
-        out[i] = T[i] @ S @ np.linalg.inv(D)
-    return SupportStarts(out, (depth > tol) & ~moved, depth, shift)
+    for i in np.flatnonzero((stop > 0) & ~blocked):
+        out[i] = _moved_back(base[i], T[i], stop[i])
+        if part[i] > 0:
+            from ..grasps.approach import straddles
+
+            S = np.eye(4)
+            S[2, 3] = -stop[i]
+            if not straddles(solid, gripper, T[i] @ S, float(opened[i])):
+                blocked[i] = True
+    return Starts(out, blocked, depth, shift, stop)
+
+
+def _moved_back(base: np.ndarray, T: np.ndarray, stop: float) -> np.ndarray:
+    """The base pose that makes the engine start the hand at ``T`` moved ``stop`` back along its
+    approach: the engine starts it at base @ D (D: the trial's pose error, T = base @ D), and
+    base' @ D = T @ S."""
+    S = np.eye(4)
+    S[2, 3] = -float(stop)
+    return T @ S @ np.linalg.inv(np.linalg.inv(base) @ T)
+
+
+def stopped_base(pose: np.ndarray, trial, gripper: Gripper, width: float, stop: float) -> np.ndarray:
+    """The base pose a stored trial ran from: its grasp's ``pose`` moved back by its stored stop
+    (``trial_approach_stop``) along the trial's approach (its pose error applied, as
+    :func:`trial_starts` moved it)."""
+    if stop <= 0:
+        return np.asarray(pose, dtype=np.float64)
+    T = np.asarray(pose, dtype=np.float64) @ pose_delta(trial, float(gripper.tcp_z(width)))
+    return _moved_back(pose, T, stop)
 
 
 def evaluate_robust(obj: ObjectModel, gripper: Gripper, poses: np.ndarray, widths: np.ndarray, params: dict,
                     trials: list[list], workers: int = 1, support: np.ndarray | None = None,
                     support_mode: str = SUPPORT_MODES[0]) -> list[RobustLabel]:
     """Every trial of every grasp (``trials[i]``: grasp i's, :func:`~.robust.trials_for`), each in
-    a fresh scene, in one pool: the labels do not depend on ``workers``.
-
-    ``support``: (n, 4) per grasp, a plane the object stood on (:func:`~.protocol.below_support`),
-    or None; what a hand that would start below it does is :func:`support_starts`'
-    ``support_mode``. A trial it blocks is an ``initial_collision`` without being simulated."""
+    a fresh scene, in one pool: the labels do not depend on ``workers``. Each trial starts where
+    :func:`trial_starts` puts it (its hand come in along its approach; ``support``: (n, 4) per
+    grasp, a plane the object stood on, or None; ``support_mode``: what a hand that would start
+    below it does); a trial it blocks is an ``initial_collision`` without being simulated. Each
+    label's ``stops`` are its trials' stop distances."""
     k = [len(t) for t in trials]
     flat = [t for ts in trials for t in ts]
-    flat_poses, flat_widths = np.repeat(np.asarray(poses), k, axis=0), np.repeat(np.asarray(widths), k)
-    blocked = np.zeros(len(flat), dtype=bool)
-    if support is not None:
-        st = support_starts(obj, gripper, poses, widths, params, trials, support, support_mode)
-        flat_poses, blocked = st.poses, st.blocked
+    st = trial_starts(obj, gripper, poses, widths, params, trials, support, support_mode)
+    flat_poses, blocked = st.poses, st.blocked
+    flat_widths = np.repeat(np.asarray(widths), k)
     run = np.flatnonzero(~blocked)
     simulated = evaluate_grasps(obj, gripper, flat_poses[run], flat_widths[run], params, workers,
                                 trials=[flat[i] for i in run]) if len(run) else []
@@ -189,7 +240,7 @@ def evaluate_robust(obj: ObjectModel, gripper: Gripper, poses: np.ndarray, width
         outcomes[i] = o
     out, i = [], 0
     for ts in trials:
-        out.append(RobustLabel(list(ts), outcomes[i:i + len(ts)]))
+        out.append(RobustLabel(list(ts), outcomes[i:i + len(ts)], [float(x) for x in st.stop[i:i + len(ts)]]))
         i += len(ts)
     return out
 
@@ -226,6 +277,11 @@ def robust_arrays(labels: list[RobustLabel], params: dict, protocol: dict) -> di
     for f in ("friction_scale", "mass_scale", "force_scale"):
         arrays[f"trial_{f}"] = Array(np.array([[getattr(t, f) for t in x] for x in ts], dtype=np.float64).reshape(n, k),
                                      trial, None, {"description": f"trial's {f.split('_')[0]} / the nominal"})
+    stops = np.array([lb.stops or [0.0] * len(lb.outcomes) for lb in labels], dtype=np.float64).reshape(n, k)
+    arrays["trial_approach_stop"] = Array(stops, trial, "m", {
+        "description": "how far short of its pose, along its approach, the trial's hand started: the first contact "
+                       "on its way in (the part or the support plane) plus evaluate.approach.stop_gap; 0 where it "
+                       "reached its pose"})
     arrays["trial_translation"] = Array(np.array([[t.translation for t in x] for x in ts], dtype=np.float64)
                                         .reshape(n, k, 3), trial + ("xyz",), "m", {"description": "hand offset, gripper frame"})
     arrays["trial_rotation"] = Array(np.array([[t.rotation for t in x] for x in ts], dtype=np.float64).reshape(n, k, 3),
@@ -253,8 +309,24 @@ def robust_summary(labels: list[RobustLabel], params: dict) -> dict:
                # how many grasps have each possible p (i / K successes, i = 0..K)
                "success_probability_counts": np.bincount(np.rint(p * k).astype(int), minlength=k + 1).tolist(),
                "trial_failures": {f: sum(o.failure == f for lb in labels for o in lb.outcomes)
-                                  for f in FAILURES if f != "none"}}
+                                  for f in FAILURES if f != "none"},
+               "approach": approach_summary(labels)}
     return summary
+
+
+def approach_summary(labels: list[RobustLabel]) -> dict:
+    """How the trials' hands came in: how many stopped short of their pose, how many of those
+    could not grasp (nothing between the pads: ``initial_collision``), and the stop distances'
+    median, 95th percentile and largest (mm) over the trials that stopped."""
+    stops = np.array([x for lb in labels for x in (lb.stops or [0.0] * len(lb.outcomes))], dtype=np.float64)
+    failed = [o.failure for lb in labels for o in lb.outcomes]
+    stopped = stops > 0
+    mm = 1e3 * stops[stopped]
+    return {"trials": int(len(stops)), "stopped": int(stopped.sum()),
+            "stopped_blocked": int(sum(f == "initial_collision" for f, s in zip(failed, stopped) if s)),
+            "stop_mm_median": float(np.median(mm)) if len(mm) else None,
+            "stop_mm_p95": float(np.percentile(mm, 95)) if len(mm) else None,
+            "stop_mm_max": float(mm.max()) if len(mm) else None}
 
 
 def outcome_arrays(outcomes: list[Outcome], protocol: dict) -> dict[str, Array]:

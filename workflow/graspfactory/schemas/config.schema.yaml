@@ -379,6 +379,18 @@ properties:
     default: {}
     description: Gripper-vs-object collision filter (python-fcl), against the repaired mesh.
     properties:
+      approach:
+        type: boolean
+        default: true
+        x-unit: "- (on/off)"
+        x-source: >
+          the real hand's path (issue "Labels a real hand would give"): a robot brings the open hand in
+          from a pre-grasp pose along its approach, so a pose that is free but that the hand cannot reach
+          that way (a palm sweeping through an overhang) is not a grasp it can make
+        description: >
+          Keep only the candidates whose hand, open as checked here, reaches its pose along its
+          approach (gripper +z) from behind the part without meeting it (the swept boxes against the
+          repaired mesh, exact; grasps/approach.py). false: the pose alone is checked, as before.
       clearance:
         type: number
         minimum: 0
@@ -1302,6 +1314,55 @@ properties:
           not physics, stated reason: each recorded grasp is re-simulated with its states and must repeat its
           label (a determinism check); at 2 a job re-simulates at most 12 grasps (6 outcomes)
         description: Grasps recorded per outcome (successes, and each failure reason).
+      approach:
+        type: object
+        additionalProperties: false
+        default: {}
+        description: >
+          The hand's approach (graspfactory.grasps.approach, applied by
+          graspfactory.physics.stages.trial_starts for every engine): each trial's hand, open to its
+          start opening and with its own pose error, comes in along its approach from behind the
+          part and starts where it first meets the part as the engine simulates it (or the support
+          plane), stop_gap before that contact; where nothing of the part then lies between its pads
+          the trial is an initial_collision, not simulated. Each trial's stop is stored
+          (trial_approach_stop).
+        properties:
+          enabled:
+            type: boolean
+            default: true
+            x-unit: "- (on/off)"
+            x-source: >
+              the real hand (issue "Labels a real hand would give"): a robot brings the open hand in
+              along its approach and stops on contact (the Franka's joints are compliant, and its
+              controller stops on a contact force); without it a trial whose hand overlaps the part at
+              its pose is an initial_collision however little it overlaps
+            description: >
+              Start each trial where its hand stops on its way in; false: at its pose, as before
+              (an overlap there is an initial_collision).
+          stop_gap:
+            type: number
+            minimum: 0
+            maximum: 0.005
+            default: 0.0005
+            x-unit: "m"
+            x-source: >
+              stated choice, range 0-2 mm: the hand starts this far before the first contact, so that the
+              engine's first step finds no overlap (penetration_tolerance is 1 mm) and no contact force
+              (PhysX's rest offset is 0; the contact offset, 1 mm per shape, makes points without force);
+              a real hand stopped by its contact force stands within about a millimetre of the first
+              contact (an estimate: the Franka stops on a contact force of a few newtons against pads a
+              few millimetres of elastomer thick)
+            description: How far before the first contact on its path the hand starts.
+          resolution:
+            type: number
+            exclusiveMinimum: 0
+            maximum: 0.001
+            default: 0.0001
+            x-unit: "m"
+            x-source: >
+              numerical, stated choice: the bisection for the first contact stops within this of it (on the
+              free side); 0.1 mm is a fifth of stop_gap and a tenth of penetration_tolerance
+            description: Tolerance of the first contact's distance along the path.
       robust:
         type: object
         additionalProperties: false
