@@ -55,9 +55,12 @@ def _far(gripper) -> np.ndarray:
     return face_grasp(gripper, 0.05, offset=(0.3, 0.0, 0.0))
 
 
-def _palm_inside(gripper) -> np.ndarray:
-    """The palm at the box's centre: a collision at any opening."""
-    return face_grasp(gripper, 0.05, offset=(0.0, 0.0, float(gripper.tcp_z(0.05))))
+def _pad_inside(gripper) -> np.ndarray:
+    """The TCP 30 mm off the box's centre along the closing axis: a pad inside the box at any
+    opening (a collision), and on its way in along the approach that pad lands on the box's face
+    with nothing between the pads (an initial_collision). (A palm inside the box is no longer one:
+    the hand stops on the box, with the box between its pads, and holds it.)"""
+    return face_grasp(gripper, 0.05, offset=(0.03, 0.0, 0.0))
 
 
 @pytest.fixture(scope="module")
@@ -154,17 +157,18 @@ def test_the_emd_is_0_for_one_set_the_shift_for_a_translated_one_and_the_least_m
 @pytest.mark.slow
 def test_hand_written_predictions_score_their_known_outcomes(dataset, panda, tmp_path, capsys):
     """Seed 0 (npz, with widths): the dataset's first grasp, its second turned half a turn about the
-    approach (both hold), the palm inside the box (collides, initial_collision), one far away
-    (no_contact). Seed 1 (ACRONYM h5, no widths: fully open): far away, the palm inside. ``box_b``
+    approach (both hold), a pad inside the box (collides; an initial_collision: on its way in the pad
+    lands on the box), one far away (no_contact). Seed 1 (ACRONYM h5, no widths: fully open): far
+    away, the pad inside. ``box_b``
     has no predictions: it fails with the reason, and ``box`` is scored."""
     preds = tmp_path / "preds"
     (preds / "0").mkdir(parents=True)
     (preds / "1").mkdir()
-    seed0 = np.stack([face_grasp(panda, 0.05), face_grasp(panda, 0.03, np.pi / 2) @ RZ_PI, _palm_inside(panda),
+    seed0 = np.stack([face_grasp(panda, 0.05), face_grasp(panda, 0.03, np.pi / 2) @ RZ_PI, _pad_inside(panda),
                       _far(panda)])
     np.savez(preds / "0" / "box.npz", poses=seed0, widths=np.array([0.05, 0.03, 0.05, 0.05]))
     with h5py.File(preds / "1" / "box.h5", "w") as f:
-        f["grasps/transforms"] = np.stack([_far(panda), _palm_inside(panda)])
+        f["grasps/transforms"] = np.stack([_far(panda), _pad_inside(panda)])
     out = tmp_path / "out"
     rc = main(["benchmark", str(dataset), "--gripper", G, "--predictions", str(preds), "--grasps", "4",
                "--out", str(out)])

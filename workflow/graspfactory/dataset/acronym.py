@@ -363,6 +363,8 @@ def read_acronym_object(path: str | os.PathLike, gripper: Gripper, flex_keys: li
         "grasps/nominal_success": np.asarray(ours.get("nominal_success", success), bool),
         "grasps/nominal_failure": np.asarray(ours.get("nominal_failure", np.where(success, 0, UNSPECIFIED)), np.uint8),
         "grasps/failure_phase": np.full(n, -1, np.int8), "grasps/flagged": np.zeros(n, bool),
+        # FleX's hand starts at its pose
+        "grasps/approach_stop": np.zeros(n, np.float32), "grasps/approach_stopped": np.zeros(n, np.uint16),
         **{f"grasps/{q}": np.full(n, np.nan, np.float32) for q in QUALITY_UNITS},
         "negatives/object_index": np.zeros(0, np.int32), "negatives/object_from_gripper": np.zeros((0, 4, 4)),
         "negatives/width": np.zeros(0), "negatives/width_mm": np.zeros(0, np.float32),

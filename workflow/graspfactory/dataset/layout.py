@@ -69,6 +69,11 @@ GRASP_FIELDS: dict[str, Field] = {
     "flagged": Field("bool", (), ("grasp",), None,
                      "its object's labels are flagged: simulated on convex parts out of the surface bound "
                      "(objects/flagged)"),
+    "approach_stop": Field("float32", (), ("grasp",), "m",
+                           "how far short of its pose, along its approach, trial 0's hand started: it met the part "
+                           "on its way in (0: it reached the pose; NaN where not evaluated)"),
+    "approach_stopped": Field("uint16", (), ("grasp",), None,
+                              "how many of the grasp's trials started short of the pose (0 where not evaluated)"),
     **{q: Field("float32", (), ("grasp",), u, "evaluator figure of trial 0 (NaN where not evaluated)")
        for q, u in QUALITY_UNITS.items()},
 }
@@ -123,7 +128,10 @@ OBJECT_FIELDS: dict[str, Field] = {
 #: ``objects/class`` not before the manifest's class column, when no object had a class (an
 #: object's rows digest leaves the class out where it is this default, so that digests made
 #: before still match).
-ADDED_LATER: dict[str, object] = {"grasps/flagged": False, "objects/class": ""}
+#: ``grasps/approach_stop`` and ``grasps/approach_stopped`` not before the approach, when every
+#: hand started at its pose.
+ADDED_LATER: dict[str, object] = {"grasps/flagged": False, "objects/class": "", "grasps/approach_stop": 0.0,
+                                  "grasps/approach_stopped": 0}
 
 #: The per-object artifacts whose sha256 the dataset records (objects/artifact_sha256 columns).
 ARTIFACTS = ("import", "repair", "decimate", "candidates", "collision_free", "clusters", "eval")

@@ -131,13 +131,19 @@ def gather_object(object_id: str, paths: dict[str, Path], negatives: bool = True
     nominal[gi] = ev["nominal_success"]
     nominal_failure = np.full(n, NOT_EVALUATED, np.uint8)
     nominal_failure[gi] = ev["nominal_failure"]
+    stop = np.full(n, np.nan, np.float32)
+    stopped = np.zeros(n, np.uint16)
+    if "trial_approach_stop" in ev:  # evaluated before the approach: every hand started at its pose
+        stop[gi], stopped[gi] = ev["trial_approach_stop"][:, 0], (ev["trial_approach_stop"] > 0).sum(axis=1)
+    else:
+        stop[gi] = 0.0
     rec = ev_meta["record"]
     flagged = bool(rec.get("flagged", False))
     g.update({"grasps/flagged": np.full(n, flagged, bool)})
     g.update({"grasps/representative": rep_flag, "grasps/evaluated": evaluated, "grasps/success": success,
               "grasps/success_probability": prob, "grasps/trials": trials, "grasps/failure": failure,
               "grasps/nominal_success": nominal, "grasps/nominal_failure": nominal_failure,
-              "grasps/failure_phase": phase})
+              "grasps/failure_phase": phase, "grasps/approach_stop": stop, "grasps/approach_stopped": stopped})
     for q in QUALITY_UNITS:
         col = np.full(n, np.nan, np.float32)
         col[gi] = ev[q]

@@ -103,8 +103,21 @@ def summary(ds: Dataset, rows: list[dict[str, Any]], labels: dict[str, np.ndarra
         # how many evaluated grasps have each success probability (K trials: i / K, i = 0..K)
         "success_probability_counts": {f"{v:.4g}": int(c) for v, c in zip(values, n_p)},
         "failures": {FAILURE_VALUES[int(c)]: int(n) for c, n in zip(codes, counts)},
+        "approach": approach_summary(ds),
         "mesh": {m: _quantiles(np.array([r[m] for r in ok], dtype=float)) for m in METRICS},
     }
+
+
+def approach_summary(ds: Dataset) -> dict[str, Any]:
+    """How the evaluated grasps' hands came in (the protocol's approach): how many grasps' nominal
+    trial stopped short of its pose, how many trials did in all, and the nominal stops' quantiles
+    (mm) over those that stopped."""
+    ev = np.asarray(ds._arrays["grasps/evaluated"][...], bool)
+    stop = np.asarray(ds._arrays["grasps/approach_stop"][...], np.float64)[ev]
+    stopped = np.asarray(ds._arrays["grasps/approach_stopped"][...], np.int64)[ev]
+    trials = np.asarray(ds._arrays["grasps/trials"][...], np.int64)[ev]
+    return {"nominal_stopped": int((stop > 0).sum()), "trials_stopped": int(stopped.sum()), "trials": int(trials.sum()),
+            "nominal_stop_mm": _quantiles(1e3 * stop[stop > 0])}
 
 
 def read_metrics_tsv(path: str | os.PathLike) -> dict[str, np.ndarray]:
