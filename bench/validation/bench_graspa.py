@@ -280,7 +280,8 @@ def main(argv: list[str] | None = None):
             d["below_table_mm"][sel] = 1e3 * st.depth.reshape(-1, k)[:, 0]  # the nominal hand's
             d["table_shift_mm"][sel] = 1e3 * st.shift.reshape(-1, k)[:, 0]
             d["table_trials"][sel] = (st.depth.reshape(-1, k) > params["penetration_tolerance"]).sum(axis=1)
-            d["table_blocked"][sel] = st.blocked.reshape(-1, k).sum(axis=1)
+            # blocked by the table (below it, at a grazing angle), not by the part on the way in
+            d["table_blocked"][sel] = (st.blocked & (st.depth > params["penetration_tolerance"])).reshape(-1, k).sum(axis=1)
             all_shifts.append(1e3 * st.shift[st.shift > 0])
         outcomes = [lb.outcomes[0] for lb in labels]  # the nominal trials' figures
         t_sim = time.perf_counter() - t
