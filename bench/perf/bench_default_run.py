@@ -76,7 +76,10 @@ def summarise(work: Path, grippers: list[str]) -> dict:
                   "evaluated": s["evaluated"], "successes": s["successes"],
                   "success_rate": s["success_rate"], "nominal_success_rate": s["nominal_success_rate"],
                   "mean_p": s["success_probability"]["mean"], "p_counts": s["success_probability_counts"],
-                  "failures": failures, "split": s["split"]}
+                  "failures": failures, "split": s["split"],
+                  # the hands' approach: the trials that stopped short of their pose, and the
+                  # collision-free candidates collide dropped as unreachable along their approach
+                  "approach": s.get("approach"), "dropped_on_approach": _dropped_on_approach(work, g)}
         for r in csv.DictReader((stats / "objects.tsv").open(), delimiter="\t"):
             if r["status"] != "ok":
                 continue
@@ -86,6 +89,22 @@ def summarise(work: Path, grippers: list[str]) -> dict:
                          "nominal_success_rate": _float(r["nominal_success_rate"]),
                          "mean_p": _float(r["mean_success_probability"])})
     return {"grippers": out, "rows": rows}
+
+
+def _dropped_on_approach(work: Path, gripper: str) -> int | None:
+    """The collide stage's ``dropped_on_approach``, summed over the gripper's objects (None where a
+    store predates the approach check)."""
+    from graspfactory.store import read_meta
+
+    total = 0
+    for store in sorted((work / "results" / "grasps" / gripper).glob("*/collision_free.zarr")):
+        rec = read_meta(store).get("record") or {}
+        if read_meta(store)["status"] != "ok":
+            continue
+        if "dropped_on_approach" not in rec:
+            return None
+        total += int(rec["dropped_on_approach"])
+    return total
 
 
 def rule_seconds(work: Path) -> dict[str, float]:

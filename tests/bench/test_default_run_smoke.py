@@ -20,6 +20,11 @@ def test_default_run(tmp_path):
     assert s["success_rate"] == pytest.approx(s["successes"] / 3)
     assert sum(s["p_counts"].values()) == 3 and sum(s["failures"].values()) == 3
     assert all(0.0 <= float(p) <= 1.0 for p in s["p_counts"]) and 0.0 <= s["mean_p"] <= 1.0
+    a = s["approach"]  # the trials' stops on their way in, and collide's unreachable candidates
+    assert a["trials"] >= 3 and a["trials"] % 3 == 0 and 0 <= a["trials_stopped"] <= a["trials"]
+    assert 0 <= a["nominal_stopped"] <= 3
+    assert (a["nominal_stop_mm"] is None) == (a["nominal_stopped"] == 0)
+    assert 0 <= s["dropped_on_approach"] <= s["candidates"] - s["collision_free"]
     (row,) = d["rows"]
     assert row["object"] == "kingpin_nut" and row["gripper"] == g and row["evaluated"] == 3
     for rule in ("import_object", "repair", "sample", "collide", "cluster", "evaluate", "merge", "stats"):
