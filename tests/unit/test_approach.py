@@ -125,3 +125,27 @@ def test_evaluate_starts_each_trial_where_its_hand_stopped(panda, config):
     off = {**params, "approach": {**params["approach"], "enabled": False}}
     (c,) = evaluate_robust(box_model(BOX), panda, poses[:1], widths[:1], off, [[NOMINAL]])[0].outcomes
     assert c.failure == "initial_collision"
+
+
+def test_the_recording_replays_each_nominal_trial_from_where_its_hand_stopped(panda, config, tmp_path):
+    """The evaluate stage's recording re-simulates its sample of nominal trials from their stops
+    (the deep grasp again holds, with a trajectory) and records a trial that was not simulated (a
+    fingertip on the box's face) by its label alone."""
+    from graspfactory.physics.robust import NOMINAL
+    from graspfactory.physics.stages import evaluate_robust, write_recording
+
+    from conftest import check_grasp_recording
+
+    params = dict(config["evaluate"], record_per_reason=1)
+    front = _palm_front(panda) - float(panda.tcp_z(0.05 + 2 * params["open_clearance"]))
+    poses = np.stack([face_grasp(panda, 0.05, offset=(0.0, 0.0, 0.015 - 0.5 * BOX[2] - front)),
+                      face_grasp(panda, 0.05, offset=(0.03, 0, 0))])
+    widths = np.array([0.05, 0.05])
+    obj = box_model(BOX)
+    labels = evaluate_robust(obj, panda, poses, widths, params, [[NOMINAL], [NOMINAL]])
+    path = tmp_path / "eval.rrd"
+    picked = write_recording(path, "box", panda, obj, poses, widths, [lb.outcomes[0] for lb in labels], params,
+                             stops=[lb.stops[0] for lb in labels])
+    assert picked == [0, 1]
+    check_grasp_recording(path, 0, True)
+    check_grasp_recording(path, 1, False, "initial_collision", simulated=False)

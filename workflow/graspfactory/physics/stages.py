@@ -390,7 +390,7 @@ def run_evaluate(clusters: str, grasps: str, convex: str, mesh_store: str, gripp
                        "representatives": int(len(reps)), "engine": engine_info(engine_name(params)),
                        **representation_record(obj, params), **parts_figures(read_meta(convex)["record"])})
         write_recording(recording, object_id, gripper, obj, poses, widths, [lb.outcomes[0] for lb in labels], params,
-                        workers, [lb.probability for lb in labels])
+                        workers, [lb.probability for lb in labels], [lb.stops[0] if lb.stops else 0.0 for lb in labels])
         return arrays, record
 
     meta = run_stage(out=out, stage="evaluate", object_id=object_id, params=params, gripper=gripper.name,
@@ -402,20 +402,31 @@ def run_evaluate(clusters: str, grasps: str, convex: str, mesh_store: str, gripp
 
 
 def write_recording(path, object_id, gripper, obj, poses, widths, outcomes, params, workers: int = 1,
-                    probabilities=None) -> list[int]:
+                    probabilities=None, stops=None) -> list[int]:
     """Re-simulate the recorded sample of nominal trials (in ``workers`` processes) with its
-    states, check each label against the first run, and write the recording (with each grasp's
-    success probability over its trials, where given)."""
+    states, each from where its hand started (``stops``: the nominal trials' stop distances,
+    :func:`trial_starts`; none: at their poses), check each label against the first run, and
+    write the recording (with each grasp's success probability over its trials, where given). A
+    nominal trial whose hand stopped with nothing between its pads was not simulated: its label
+    alone is recorded."""
     from .record import Recorder
+    from .robust import NOMINAL
 
+    stops = np.zeros(len(outcomes)) if stops is None else np.asarray(stops, dtype=np.float64)
     picked = recorded_sample(outcomes, params["record_per_reason"])
-    again = evaluate_grasps(obj, gripper, poses[picked], widths[picked], params, workers, keep_trajectory=True)
+    blocked = {i for i in picked if stops[i] > 0 and outcomes[i].failure == "initial_collision"}
+    run = [i for i in picked if i not in blocked]
+    starts = np.array([stopped_base(poses[i], NOMINAL, gripper, float(widths[i]), float(stops[i])) for i in run])
+    again = dict(zip(run, evaluate_grasps(obj, gripper, starts, widths[run], params, workers, keep_trajectory=True)
+                     if run else []))
+    for i in blocked:
+        again[i] = not_simulated_collision()
     tmp = str(partial_path(path))
     Path(path).parent.mkdir(parents=True, exist_ok=True)
     rec = Recorder(tmp, object_id, gripper.name, obj.vertices, obj.faces,
                    {"object_id": object_id, "gripper": gripper.name, "friction": params["friction"],
                     "mass_kg": obj.mass, "dt": params["dt"]})
-    for i, o in zip(picked, again):
+    for i, o in ((i, again[i]) for i in picked):
         if (o.success, o.failure) != (outcomes[i].success, outcomes[i].failure):
             raise RuntimeError(f"{object_id} ({gripper.name}): grasp {i} simulated again gave {o.failure!r}, "
                                f"first {outcomes[i].failure!r}: the simulation is not deterministic")
