@@ -243,8 +243,10 @@ def tiny_workdir(path: Path, objects: list[str] = TINY, rejected: bool = True) -
     for oid in objects:
         f = write_wedge(path / "wedge.stl") if oid == "wedge" else REPO / "data" / "objects" / f"{oid}.stl"
         rows.append(f"{oid}\t{f}\t{file_sha256(f)}\tmm\tgraspfactory\tCC0-1.0")
-    # repair turns it away: at most 5% new surface (repair.max_new_surface_fraction below), and its
-    # hole patches are 10% (light fixes) and 19% (remesh) of its area
+    # repair turns it away: its light fixes' hole patches are 10% of its area, over the 5% of
+    # repair.max_new_surface_fraction below, and its remesh, at most 4,000 leaves here (a sixth of
+    # the default's CPU time: 0.8 CPU-s against 6.0), lies further from the input than the distance
+    # bounds allow
     if rejected:
         bad = require_validation("thingi10k-defects", "holes", "42722.stl")
         rows.append(f"holey\t{bad}\t{file_sha256(bad)}\tmm\tThingi10K\tsee THIRD_PARTY_LICENSES.md")
@@ -253,7 +255,7 @@ def tiny_workdir(path: Path, objects: list[str] = TINY, rejected: bool = True) -
         "seed": 3,
         "manifest": "objects.tsv",  # relative: the config (kept in the dataset) is the same in every directory
         "gripper_dir": str(REPO / "data" / "grippers"),
-        "repair": {"max_new_surface_fraction": 0.05},
+        "repair": {"max_new_surface_fraction": 0.05, "max_resolution": 4000},
         "sample": {"points": 120},
         "cluster": {"n_clusters": {"franka_panda": 40, "robotiq_2f85": 60}},
         "decompose": {"resolution": 500, "mcts_iterations": 20},
