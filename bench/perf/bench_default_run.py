@@ -98,9 +98,10 @@ def _dropped_on_approach(work: Path, gripper: str) -> int | None:
 
     total = 0
     for store in sorted((work / "results" / "grasps" / gripper).glob("*/collision_free.zarr")):
-        rec = read_meta(store).get("record") or {}
-        if read_meta(store)["status"] != "ok":
+        meta = read_meta(store)
+        if meta["status"] != "ok":
             continue
+        rec = meta.get("record") or {}
         if "dropped_on_approach" not in rec:
             return None
         total += int(rec["dropped_on_approach"])

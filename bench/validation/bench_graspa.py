@@ -273,9 +273,10 @@ def main(argv: list[str] | None = None):
         thr = float(params["robust"]["threshold"])
         trials = trials_for(params, cfg["seed"], name, panda.name, range(len(sel)))
         mode = SUPPORT_MODES[0] if args.table == "none" else args.table  # (no plane: the mode is not used)
-        labels = evaluate_robust(obj, panda, poses, widths, params, trials, args.threads, support=planes, support_mode=mode)
+        st = trial_starts(obj, panda, poses, widths, params, trials, planes, mode)
+        labels = evaluate_robust(obj, panda, poses, widths, params, trials, args.threads, support=planes,
+                                 support_mode=mode, starts=st)
         if planes is not None:
-            st = trial_starts(obj, panda, poses, widths, params, trials, planes, mode)
             k = len(trials[0])
             d["below_table_mm"][sel] = 1e3 * st.depth.reshape(-1, k)[:, 0]  # the nominal hand's
             d["table_shift_mm"][sel] = 1e3 * st.shift.reshape(-1, k)[:, 0]

@@ -15,7 +15,7 @@ from .labels import FAILURES
 from .record import Recorder
 from .protocol import not_simulated_collision
 from .robust import NOMINAL, Trial
-from .stages import TRIAL_FIGURES, evaluate_grasps, object_model, stopped_base, trial_starts
+from .stages import TRIAL_FIGURES, evaluate_grasps, not_simulated, object_model, stopped_base, trial_starts
 
 log = logging.getLogger("graspfactory")
 
@@ -86,9 +86,8 @@ def stored_trials(a: dict, gripper, n: int | None = None) -> tuple[np.ndarray, n
     trials = [stored_trial(a, i, j) for i in range(n) for j in range(k)]
     poses, widths = np.repeat(a["object_from_gripper"][:n], k, axis=0), np.repeat(a["width"][:n], k)
     stop = a["trial_approach_stop"][:n].reshape(-1) if "trial_approach_stop" in a else np.zeros(len(trials))
-    blocked = np.zeros(len(trials), dtype=bool)
-    if "trial_failure" in a:
-        blocked = (stop > 0) & (a["trial_failure"][:n].reshape(-1) == FAILURES.index("initial_collision"))
+    failures = a["trial_failure"][:n].reshape(-1) if "trial_failure" in a else np.zeros(len(trials), np.uint8)
+    blocked = np.array([not_simulated(float(s), FAILURES[int(f)]) for s, f in zip(stop, failures)], dtype=bool)
     poses = np.array([stopped_base(p, t, gripper, float(w), float(s)) for p, t, w, s in zip(poses, trials, widths, stop)]) \
         if len(trials) else poses
     return poses, widths, trials, blocked

@@ -209,8 +209,9 @@ def evaluate_external(*, grasps: str | Path, mesh: str | Path, gripper: str | Pa
     # each grasp's trials are seeded by its row in the grasp file (and the mesh's name)
     support = g["support"][:n] if "support" in g else None
     trials = trials_for(params, cfg["seed"], object_id, gripper.name, range(n))
+    st = trial_starts(obj, gripper, g["poses"][:n], g["widths"][:n], params, trials, support)
     labels = evaluate_robust(obj, gripper, g["poses"][:n], g["widths"][:n], params, trials, threads,
-                             support=support)
+                             support=support, starts=st)
     arrays = robust_arrays(labels, params, protocol_for(params, gripper))
     arrays["object_from_gripper"] = Array(g["poses"][:n], ("grasp", "row", "col"), "m")
     arrays["width"] = Array(g["widths"][:n], ("grasp",), "m")
@@ -219,7 +220,6 @@ def evaluate_external(*, grasps: str | Path, mesh: str | Path, gripper: str | Pa
         arrays["support"] = Array(support, ("grasp", "plane"), None,
                                   {"mode": SUPPORT_MODES[0], "description": "the table the object stood on, object frame: "
                                    "[nx, ny, nz, d], above where n.x >= d"})
-        st = trial_starts(obj, gripper, g["poses"][:n], g["widths"][:n], params, trials, support)
         summary["support"] = {"trials_moved": int((st.shift > 0).sum()),
                               "trials_blocked": int((st.blocked & (st.depth > params["penetration_tolerance"])).sum()),
                               "trials": int(len(st.shift))}

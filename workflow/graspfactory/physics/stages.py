@@ -125,9 +125,15 @@ class Starts:
 
 
 def approach_settings(params: dict) -> dict:
-    """``evaluate.approach`` with its defaults (off for settings from before it: a store's params
-    without the key are replayed as they were made)."""
-    return {"enabled": False, "stop_gap": 5e-4, "resolution": 1e-4, **(params.get("approach") or {})}
+    """``evaluate.approach`` as the config schema filled it in; off for settings from before it (a
+    store's params without the key are replayed as they were made)."""
+    return params.get("approach") or {"enabled": False}
+
+
+def not_simulated(stop: float, failure: str) -> bool:
+    """Whether a stored trial was never simulated: its hand stopped short of its pose and it is an
+    ``initial_collision`` (nothing between its pads when it stopped; :func:`trial_starts`)."""
+    return stop > 0 and failure == "initial_collision"
 
 
 def trial_starts(obj: ObjectModel, gripper: Gripper, poses: np.ndarray, widths: np.ndarray, params: dict,
@@ -178,20 +184,17 @@ def trial_starts(obj: ObjectModel, gripper: Gripper, poses: np.ndarray, widths: 
             blocked = (depth > tol) & ~moved
     ap = approach_settings(params)
     part = np.zeros(n)
-    solid = None
     if ap["enabled"]:
-        from ..grasps.approach import Solid, stops
+        from ..grasps.approach import Solid, stops, straddles
 
         solid = Solid.of_model(obj, bool(getattr(engine(engine_name(params)), "EXACT_SURFACE", False)))
         part = stops(solid, gripper, T, opened, float(ap["resolution"]))
     stop = np.maximum(shift, part)
-    stop = np.where(part > 0, stop + float(ap["stop_gap"]), stop)
+    stop = np.where(part > 0, stop + float(ap.get("stop_gap", 0.0)), stop)
     out = base.copy()
     for i in np.flatnonzero((stop > 0) & ~blocked):
         out[i] = _moved_back(base[i], T[i], stop[i])
         if part[i] > 0:
-            from ..grasps.approach import straddles
-
             S = np.eye(4)
             S[2, 3] = -stop[i]
             if not straddles(solid, gripper, T[i] @ S, float(opened[i])):
@@ -220,16 +223,17 @@ def stopped_base(pose: np.ndarray, trial, gripper: Gripper, width: float, stop: 
 
 def evaluate_robust(obj: ObjectModel, gripper: Gripper, poses: np.ndarray, widths: np.ndarray, params: dict,
                     trials: list[list], workers: int = 1, support: np.ndarray | None = None,
-                    support_mode: str = SUPPORT_MODES[0]) -> list[RobustLabel]:
+                    support_mode: str = SUPPORT_MODES[0], starts: Starts | None = None) -> list[RobustLabel]:
     """Every trial of every grasp (``trials[i]``: grasp i's, :func:`~.robust.trials_for`), each in
     a fresh scene, in one pool: the labels do not depend on ``workers``. Each trial starts where
     :func:`trial_starts` puts it (its hand come in along its approach; ``support``: (n, 4) per
     grasp, a plane the object stood on, or None; ``support_mode``: what a hand that would start
     below it does); a trial it blocks is an ``initial_collision`` without being simulated. Each
-    label's ``stops`` are its trials' stop distances."""
+    label's ``stops`` are its trials' stop distances. ``starts``: those :func:`trial_starts` gave
+    for these arguments, where the caller needs them too (they are found once)."""
     k = [len(t) for t in trials]
     flat = [t for ts in trials for t in ts]
-    st = trial_starts(obj, gripper, poses, widths, params, trials, support, support_mode)
+    st = trial_starts(obj, gripper, poses, widths, params, trials, support, support_mode) if starts is None else starts
     flat_poses, blocked = st.poses, st.blocked
     flat_widths = np.repeat(np.asarray(widths), k)
     run = np.flatnonzero(~blocked)
@@ -414,7 +418,7 @@ def write_recording(path, object_id, gripper, obj, poses, widths, outcomes, para
 
     stops = np.zeros(len(outcomes)) if stops is None else np.asarray(stops, dtype=np.float64)
     picked = recorded_sample(outcomes, params["record_per_reason"])
-    blocked = {i for i in picked if stops[i] > 0 and outcomes[i].failure == "initial_collision"}
+    blocked = {i for i in picked if not_simulated(stops[i], outcomes[i].failure)}
     run = [i for i in picked if i not in blocked]
     starts = np.array([stopped_base(poses[i], NOMINAL, gripper, float(widths[i]), float(stops[i])) for i in run])
     again = dict(zip(run, evaluate_grasps(obj, gripper, starts, widths[run], params, workers, keep_trajectory=True)
