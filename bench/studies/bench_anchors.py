@@ -1,44 +1,43 @@
-"""What the engines' flat contacts resist in twist: a pad pressed flat on a part's face, turned
-about the contact normal until it slides, against the analytic twist capacities.
+"""What a pad resists in twist and in sliding, in each engine, on a flat face, an edge, a corner and
+a cylinder, against the analytic capacities: the pad as one box or tiled (``evaluate.pad_tiles``).
 
-    python bench/studies/bench_anchors.py [--grippers franka_panda robotiq_2f85] [--name anchors] [--smoke]
+    python bench/studies/bench_anchors.py [--grippers franka_panda robotiq_2f85] [--tiles 1x1 3x3]
+        [--cases face edge corner cylinder] [--loads 10 70] [--name anchors] [--smoke]
 
-Issue 15 asks what PhysX's friction anchors do. SAPIEN builds PhysX with ``PxTolerancesScale``
-length 0.1, which puts PhysX's friction correlation distance at 2.5 mm (0.025 x length): a flat
-pad's contact keeps its anchors at the contact polygon's corners, centimetres apart, and resists
-a twist that a point contact would not. This bench measures it.
+Why: a flat box pad resists twist at its corners in both engines. PhysX keeps at most two friction
+anchors per patch, the contact points farthest apart (on a flat pad two diagonal corners);
+MuJoCo's box collision returns up to four points, the corners again. A real pad's friction acts
+over its contact area. Tiling the pad (the hand description's :func:`~graspfactory.physics.hand.
+tiled`) puts the anchors at the tiles' corners instead, which spread over the pad as a uniform
+pressure would.
 
-Each case is one pad box of the gripper (``pad``: width x length, its thickness) lying with its
-face on a 10 cm part box (a convex mesh in both engines, as the object's parts are), pressed by
-its own weight (1 kg, 9.81 N), friction ``--mu``. A torque about the normal ramps up over
-``--ramp`` seconds; the breakaway torque is the torque when the pad has turned 1 degree (so it
-overshoots the true one by up to the last step's increase and by the turn's time; ratios a few
-per cent above 1 mean "at the limit"). Beside it:
+Each case is one pad of the gripper, built as the hand builds it (its box, tiled), fixed in the
+world with its inner face at x = 0 and its normal along x (the pad link's frame), and a part
+pressed onto it by a force ``--loads`` N along +x, gravity off. The part is a dynamic body of
+1 kg; it may move only along the normal and turn about it (twist), or move along the normal and
+slide along the pad's width (slide): locked axes in SAPIEN (PhysX's rigid-body lock flags), joints
+in MuJoCo. Parts: a 10 cm cube's face (the contact is the pad's rectangle), the cube turned
+45 degrees about the pad's length axis (an edge along the pad's length), the cube with a body
+diagonal on the normal (a corner at the pad's centre), and a cylinder of radius 20 mm (a 96-sided
+hull, axis along the pad's length). A torque about the normal (or a force along the width) ramps
+from 0 to twice the corner capacity (twice mu N) over ``--ramp`` s; the breakaway is the value when
+the part has turned 0.1 degree (moved 0.1 mm): a few per cent above the true one, by the ramp's
+increase while the part starts to move.
 
-- the **uniform-pressure** capacity ``mu N k`` (``k`` the mean distance of a uniformly pressed
-  rectangle from its centre: ``bench_analytic.twist_lever``, the model the analytic grid holds
-  the labels to);
-- the **corner** capacity ``mu N r_c`` (``r_c`` the rectangle's half diagonal: all the load at
-  its four corners, the most a contact inside the rectangle can resist).
+Beside each twist, its **lever** (breakaway / (mu N), m) and the analytic ones:
 
-A rigid flat punch on an elastic face presses hardest at its rim (Boussinesq; for a disc of
-radius a the twist lever is pi a / 4 = 1.18 times the uniform 2 a / 3, Johnson, Contact
-Mechanics, 1985, ch. 3), so a real rigid pad lies between the two. Rows: SAPIEN with PCM on and
-off (the 2F-85's and the Panda's settings), each also in a process that asks for PhysX's default
-tolerance length (1.0, correlation distance 25 mm, as Isaac's) before any scene exists
-(``sapien.physx.PhysxEngine(tolerance_length, tolerance_speed)``), and MuJoCo at the engine's
-settings. Prints a table and writes bench/results/NAME.json.
+- the **uniform-pressure** lever of the contact: on the face, the pad rectangle's (half sides A
+  and B, d = sqrt(A^2 + B^2): [2ABd + A^3 ln((B + d)/A) + B^3 ln((A + d)/B)] / (6AB)); on the
+  edge and the cylinder, a line along the pad's length (a quarter of the length); on a corner, 0;
+- the **corner** lever, the rectangle's half diagonal (all the load at the pad's four corners).
 
-``--smoke`` (seconds, what the tests run): the Panda alone, a 0.5 s ramp, and three of the five
-cases (SAPIEN with PCM on at SAPIEN's tolerance length, with PCM off asking for length 1.0, each in
-its own child process as in a full run, and MuJoCo).
+``--smoke`` (seconds, what the tests run): the Panda, tiles 1x1 and 2x2, the face and the edge, one
+load, a 0.5 s ramp. Prints a table and writes bench/results/NAME.json.
 """
 
 from __future__ import annotations
 
 import argparse
-import json
-import subprocess
 import sys
 from pathlib import Path
 
@@ -49,108 +48,170 @@ from _common import parse, table, write_json  # noqa: E402
 
 REPO = Path(__file__).resolve().parents[2]
 GRIPPERS = REPO / "data" / "grippers"
-MASS, G = 1.0, 9.81
-PART = 0.05  # half size of the part box (m)
-_KEEP: list = []
+#: kg: the part's mass; kg m^2: its moment about the normal (twist) and, where it may not turn, the
+#: one given to its other axes in MuJoCo (its joints lock them; SAPIEN locks them exactly)
+MASS, I_TWIST = 1.0, 1e-4
+#: what counts as moved: a twist of this many degrees, or a slide of this many metres
+TWIST_DEG, SLIDE_M = 0.1, 1e-4
+#: m: the part cube's half size and the cylinder's radius
+CUBE, RADIUS = 0.05, 0.02
+CASES = ("face", "edge", "corner", "cylinder")
 #: what --smoke changes (explicit options still win)
-SMOKE = {"grippers": ["franka_panda"], "ramp": 0.5}
-#: every case of a full run: (engine, PCM, tolerance length asked for (None: SAPIEN's own))
-CASES = [("sapien", pcm, length) for pcm in (True, False) for length in (None, 1.0)] + [("mujoco", None, None)]
-#: a smoke run's: both PCM settings, both lengths, each engine
-SMOKE_CASES = [("sapien", True, None), ("sapien", False, 1.0), ("mujoco", None, None)]
+SMOKE = {"grippers": ["franka_panda"], "tiles": ["1x1", "2x2"], "cases": ["face", "edge"], "loads": [10.0], "ramp": 0.5}
 
 
-def _sapien_case(pad: dict, params: dict, pcm: bool, mu: float, ramp: float, length: float | None) -> dict:
+def part_hull(case: str) -> np.ndarray:
+    """The part's convex hull (vertices, m), in the pad's frame, touching x = 0 from x < 0: the
+    contact normal is x, the pad's width y and its length z."""
+    cube = np.array([[x, y, z] for x in (-CUBE, CUBE) for y in (-CUBE, CUBE) for z in (-CUBE, CUBE)])
+    if case == "face":
+        v = cube
+    elif case == "edge":  # turned 45 degrees about z (the pad's length): an edge along z
+        c = s = np.sqrt(0.5)
+        v = cube @ np.array([[c, -s, 0], [s, c, 0], [0, 0, 1]]).T
+    elif case == "corner":  # the body diagonal (1, 1, 1) on the x axis
+        from scipy.spatial.transform import Rotation
+
+        R, _ = Rotation.align_vectors([[1.0, 0, 0]], [[1.0, 1, 1]])
+        v = cube @ R.as_matrix().T
+    elif case == "cylinder":  # axis along z
+        a = np.linspace(0.0, 2 * np.pi, 97)[:-1]
+        v = np.array([[RADIUS * np.cos(t), RADIUS * np.sin(t), z] for t in a for z in (-CUBE, CUBE)])
+    else:
+        raise ValueError(f"bench_anchors: case {case!r}: one of {', '.join(CASES)}")
+    return v - [v[:, 0].max(), 0.0, 0.0]
+
+
+def pad_boxes(gripper, tiles: tuple[int, int]) -> list:
+    """The right pad's box, as the hand builds it (tiled), in the pad link's frame: inner face at
+    x = 0, the pad at x > 0."""
+    from graspfactory.physics.hand import Box, tiled
+
+    c, h = gripper.pad_link_boxes(1.0)[0]
+    return list(tiled(Box(c, h), tiles))
+
+
+def uniform_lever(gripper, case: str) -> float:
+    """m: the mean distance from its centre of the contact under uniform pressure."""
+    pad = gripper.spec["pad"]
+    A, B = pad["width"] / 2, pad["length"] / 2
+    if case == "face":
+        d = np.hypot(A, B)
+        return float((2 * A * B * d + A**3 * np.log((B + d) / A) + B**3 * np.log((A + d) / B)) / (6 * A * B))
+    return {"edge": B / 2, "cylinder": B / 2, "corner": 0.0}[case]
+
+
+def _moved(test: str, q: float) -> bool:
+    return np.degrees(abs(q)) > TWIST_DEG if test == "twist" else abs(q) > SLIDE_M
+
+
+def _sapien(gripper, boxes, case, test, load, mu, ramp, params) -> dict:
     import sapien
     import sapien.physx as px
 
-    from graspfactory.physics.engines.sapien import new_scene
+    from graspfactory.physics.engines.sapien import new_scene, pcm_for
 
-    if length is not None:  # kept alive for the scene (PhysxEngine.Get: one engine while one is held)
-        _KEEP.append(px.PhysxEngine(length, 0.2))
-    scene = new_scene({**params, "gravity": G}, pcm)
+    scene = new_scene({**params, "gravity": 0.0}, pcm_for(params, gripper.name))
     mat = px.PhysxMaterial(mu, mu, 0.0)
-    cube = np.array([[x, y, z] for x in (-PART, PART) for y in (-PART, PART) for z in (-PART, PART)], dtype=np.float32)
-    part = px.PhysxRigidStaticComponent()
-    part.attach(px.PhysxCollisionShapeConvexMesh(cube, np.ones(3, dtype=np.float32), mat))
-    ent = sapien.Entity()
-    ent.add_component(part)
-    ent.set_pose(sapien.Pose([0, 0, -PART]))
-    scene.add_entity(ent)
-    half = np.array([pad["width"], pad["length"], pad["thickness"]], dtype=np.float32) / 2
+    # the pad: a fixed articulation's root link, as the hand's links are articulation links
+    builder = scene.create_articulation_builder()
+    root = builder.create_link_builder(None)
+    root.set_mass_and_inertia(0.01, sapien.Pose(), np.full(3, 1e-5))
+    for b in boxes:
+        root.add_box_collision(sapien.Pose(b.center), b.half, material=mat)
+    for e in builder.build_entities(fix_root_link=True):
+        scene.add_entity(e)
     body = px.PhysxRigidDynamicComponent()
-    shape = px.PhysxCollisionShapeBox(half, mat)
-    shape.set_density(MASS / float(np.prod(2 * half)))
-    body.attach(shape)
+    body.attach(px.PhysxCollisionShapeConvexMesh(part_hull(case).astype(np.float32), np.ones(3, dtype=np.float32), mat))
+    body.set_mass(MASS)
+    body.set_inertia(np.array([I_TWIST, 1.0, 1.0], dtype=np.float32))
+    body.set_cmass_local_pose(sapien.Pose())
+    # free: x, and the twist about x (twist) or y (slide)
+    body.set_locked_motion_axes([False, test == "twist", True, test == "slide", True, True])
     body.set_solver_position_iterations(int(params["position_iterations_used"]))
     body.set_solver_velocity_iterations(int(params["velocity_iterations"]))
-    pe = sapien.Entity()
-    pe.add_component(body)
-    pe.set_pose(sapien.Pose([0, 0, float(half[2])]))
-    scene.add_entity(pe)
+    ent = sapien.Entity()
+    ent.add_component(body)
+    ent.set_pose(sapien.Pose([-0.0002, 0.0, 0.0]))
+    scene.add_entity(ent)
+
+    def q() -> float:
+        p = ent.pose
+        return float(p.p[1]) if test == "slide" else 2.0 * float(np.arctan2(p.q[1], p.q[0]))
+
     dt = float(params["dt"])
-    for _ in range(int(0.25 / dt)):  # settle
+    press = np.array([load, 0.0, 0.0], dtype=np.float32)
+    for _ in range(int(0.25 / dt)):
+        body.add_force_torque(press, np.zeros(3, dtype=np.float32))
         scene.step()
-    q0 = np.asarray(pe.pose.q, dtype=np.float64)
-    t_max = 2.0 * mu * MASS * G * float(np.hypot(half[0], half[1]))  # twice the corner capacity
+    q0, top = q(), 2.0 * mu * load * (_corner(gripper) if test == "twist" else 1.0)
+    contacts = sum(len(c.points) for c in scene.get_contacts())
     for k in range(int(ramp / dt)):
-        tau = t_max * (k + 1) * dt / ramp
-        body.add_force_torque(np.zeros(3, dtype=np.float32), np.array([0, 0, tau], dtype=np.float32))
+        v = top * (k + 1) * dt / ramp
+        f = press + np.array([0.0, v if test == "slide" else 0.0, 0.0], dtype=np.float32)
+        body.add_force_torque(f, np.array([v if test == "twist" else 0.0, 0.0, 0.0], dtype=np.float32))
         scene.step()
-        q = np.asarray(pe.pose.q, dtype=np.float64)
-        if 2 * np.degrees(np.arccos(min(1.0, abs(float(q @ q0))))) > 1.0:
-            return {"breakaway_Nm": float(tau)}
-    return {"breakaway_Nm": None}
+        if _moved(test, q() - q0):
+            return {"breakaway": float(v), "contacts": contacts}
+    return {"breakaway": None, "contacts": contacts}
 
 
-def _mujoco_case(pad: dict, params: dict, mu: float, ramp: float) -> dict:
+def _mujoco(gripper, boxes, case, test, load, mu, ramp, params) -> dict:
     import mujoco
 
     from graspfactory.physics.engines.mujoco import settings
 
     mj = settings(params)
-    half = np.array([pad["width"], pad["length"], pad["thickness"]]) / 2
-    cube = " ".join(f"{x} {y} {z}" for x in (-PART, PART) for y in (-PART, PART) for z in (-PART, PART))
     f = lambda v: " ".join(repr(float(x)) for x in np.ravel(v))  # noqa: E731
-    xml = f"""<mujoco><option timestep="{float(mj['dt'])!r}" gravity="0 0 {-G}" integrator="implicitfast"
+    pad = "".join(f'<geom type="box" pos="{f(b.center)}" size="{f(b.half)}"/>' for b in boxes)
+    second = '<joint type="hinge" axis="1 0 0"/>' if test == "twist" else '<joint type="slide" axis="0 1 0"/>'
+    xml = f"""<mujoco><option timestep="{float(mj['dt'])!r}" gravity="0 0 0" integrator="implicitfast"
       cone="{mj['cone']}" impratio="{float(mj['impratio'])!r}" solver="{mj['solver']}"
       iterations="{int(mj['iterations'])}" ls_iterations="{int(mj['ls_iterations'])}">
       <flag multiccd="{'enable' if mj['multiccd'] else 'disable'}"/></option>
       <default><geom condim="3" friction="{mu!r} 0 0" solref="{f([mj['solref_timeconst'], 1.0])}" solimp="{f(mj['solimp'])}"/></default>
-      <asset><mesh name="part" vertex="{cube}"/></asset>
-      <worldbody><geom type="mesh" mesh="part" pos="0 0 {-PART}"/>
-      <body name="pad" pos="0 0 {float(half[2])!r}"><freejoint/><geom type="box" size="{f(half)}" mass="{MASS}"/></body>
+      <asset><mesh name="part" vertex="{f(part_hull(case))}"/></asset>
+      <worldbody>{pad}
+      <body name="part" pos="-0.0002 0 0"><joint type="slide" axis="1 0 0"/>{second}
+      <inertial pos="0 0 0" mass="{MASS}" diaginertia="{I_TWIST} 1 1"/><geom type="mesh" mesh="part"/></body>
       </worldbody></mujoco>"""
     m = mujoco.MjModel.from_xml_string(xml)
     d = mujoco.MjData(m)
     dt = float(mj["dt"])
+    d.xfrc_applied[1, 0] = load
     for _ in range(int(0.25 / dt)):
         mujoco.mj_step(m, d)
-    q0 = d.qpos[3:7].copy()
-    t_max = 2.0 * mu * MASS * G * float(np.hypot(half[0], half[1]))
-    held = int(d.ncon)
+    q0, top = float(d.qpos[1]), 2.0 * mu * load * (_corner(gripper) if test == "twist" else 1.0)
+    contacts = int(d.ncon)
     for k in range(int(ramp / dt)):
-        tau = t_max * (k + 1) * dt / ramp
-        d.xfrc_applied[1, 3:] = [0, 0, tau]
+        v = top * (k + 1) * dt / ramp
+        d.xfrc_applied[1, 1 if test == "slide" else 3] = v
         mujoco.mj_step(m, d)
-        if 2 * np.degrees(np.arccos(min(1.0, abs(float(d.qpos[3:7] @ q0))))) > 1.0:
-            return {"breakaway_Nm": float(tau), "contacts": held}  # on the last step it held
-        held = int(d.ncon)
-    return {"breakaway_Nm": None}
+        if _moved(test, float(d.qpos[1]) - q0):
+            return {"breakaway": float(v), "contacts": contacts}
+    return {"breakaway": None, "contacts": contacts}
 
 
-def _child(argv: list[str]) -> None:
-    """One SAPIEN case in this process (a fresh PhysX engine): prints its JSON."""
-    spec = json.loads(argv[0])
-    length = spec["length"]
-    print(json.dumps(_sapien_case(spec["pad"], spec["params"], spec["pcm"], spec["mu"], spec["ramp"], length)))
+def _corner(gripper) -> float:
+    pad = gripper.spec["pad"]
+    return 0.5 * float(np.hypot(pad["width"], pad["length"]))
+
+
+def _tiles(text: str) -> tuple[int, int]:
+    a, b = text.lower().split("x")
+    return int(a), int(b)
 
 
 def main(argv: list[str] | None = None) -> None:
     ap = argparse.ArgumentParser()
     ap.add_argument("--grippers", nargs="+", default=["franka_panda", "robotiq_2f85"])
+    ap.add_argument("--tiles", nargs="+", default=["1x1", "2x2", "3x3", "4x4"],
+                    help="pad tilings, across the width x along the length")
+    ap.add_argument("--cases", nargs="+", default=list(CASES), choices=CASES)
+    ap.add_argument("--loads", nargs="+", type=float, default=[10.0, 70.0], help="N pressing the part on the pad")
     ap.add_argument("--mu", type=float, default=0.5)
-    ap.add_argument("--ramp", type=float, default=2.0, help="s over which the torque ramps to twice the corner capacity")
+    ap.add_argument("--ramp", type=float, default=2.0, help="s over which the torque or force ramps")
+    ap.add_argument("--engines", nargs="+", default=["sapien", "mujoco"], choices=["sapien", "mujoco"])
     ap.add_argument("--name", default="anchors")
     if "--smoke" in (sys.argv[1:] if argv is None else argv):
         ap.set_defaults(**SMOKE)
@@ -160,41 +221,38 @@ def main(argv: list[str] | None = None) -> None:
     from graspfactory.grippers import load_gripper
     from graspfactory.physics.engines.sapien import position_iterations
 
-    sys.path.insert(0, str(REPO / "bench" / "validation"))
-    from bench_analytic import twist_lever
-
     params = load_config()["evaluate"]
     rows = []
     for gname in args.grippers:
         g = load_gripper(GRIPPERS / gname)
-        pad = g.spec["pad"]
         p = {**params, "position_iterations_used": position_iterations(params, gname)}
-        k = twist_lever(g, "face")
-        rc = 0.5 * float(np.hypot(pad["width"], pad["length"]))
-        uniform, corner = args.mu * MASS * G * k, args.mu * MASS * G * rc
-        for eng, pcm, length in SMOKE_CASES if args.smoke else CASES:
-            if eng == "sapien":
-                spec = json.dumps({"pad": pad, "params": p, "pcm": pcm, "mu": args.mu, "ramp": args.ramp, "length": length})
-                out = subprocess.run([sys.executable, __file__, "--child", spec], capture_output=True, text=True,
-                                     cwd=REPO, check=True).stdout.strip().splitlines()[-1]
-                r = json.loads(out)
-                label = f"sapien, PCM {'on' if pcm else 'off'}, " + ("SAPIEN's tolerance length (0.1)" if length is None
-                                                                    else f"asked for tolerance length {length}")
-            else:
-                r = _mujoco_case(pad, params, args.mu, args.ramp)
-                label = "mujoco (multiccd)"
-            b = r["breakaway_Nm"]
-            rows.append({"gripper": gname, "engine": label, "breakaway_Nm": b,
-                         "uniform_Nm": uniform, "corner_Nm": corner,
-                         "over_uniform": b / uniform if b else None, "over_corner": b / corner if b else None,
-                         **({"contacts": r["contacts"]} if "contacts" in r else {})})
-            print(f"{gname} {label}: {b}", flush=True)
-    print(table(rows, ["gripper", "engine", "breakaway_Nm", "uniform_Nm", "corner_Nm", "over_uniform", "over_corner"]))
-    print("json:", write_json(args.name, {"mu": args.mu, "mass_kg": MASS, "ramp_s": args.ramp, "rows": rows}, args))
+        for tiles in map(_tiles, args.tiles):
+            boxes = pad_boxes(g, tiles)
+            for engine in args.engines:
+                fn = _sapien if engine == "sapien" else _mujoco
+                for case in args.cases:
+                    for load in args.loads:
+                        tw = fn(g, boxes, case, "twist", load, args.mu, args.ramp, p)
+                        sl = fn(g, boxes, case, "slide", load, args.mu, args.ramp, p)
+                        mun = args.mu * load
+                        lever = tw["breakaway"] / mun if tw["breakaway"] is not None else None
+                        uni = uniform_lever(g, case)
+                        rows.append({"gripper": gname, "engine": engine, "tiles": f"{tiles[0]}x{tiles[1]}",
+                                     "case": case, "load_N": load, "twist_breakaway_Nm": tw["breakaway"],
+                                     "lever_mm": None if lever is None else 1e3 * lever,
+                                     "uniform_mm": 1e3 * uni, "corner_mm": 1e3 * _corner(g),
+                                     "over_uniform": lever / uni if lever is not None and uni > 0 else None,
+                                     "slide_breakaway_N": sl["breakaway"],
+                                     "slide_over_muN": None if sl["breakaway"] is None else sl["breakaway"] / mun,
+                                     "contacts": tw["contacts"]})
+                        r = rows[-1]
+                        print(f"{gname} {engine} {r['tiles']} {case} {load:g} N: lever {r['lever_mm']} mm, "
+                              f"slide {r['slide_over_muN']}", flush=True)
+    print(table(rows, ["gripper", "engine", "tiles", "case", "load_N", "lever_mm", "uniform_mm", "over_uniform",
+                       "slide_over_muN", "contacts"]))
+    print("json:", write_json(args.name, {"mu": args.mu, "mass_kg": MASS, "ramp_s": args.ramp, "twist_deg": TWIST_DEG,
+                                          "slide_m": SLIDE_M, "rows": rows}, args))
 
 
 if __name__ == "__main__":
-    if len(sys.argv) > 2 and sys.argv[1] == "--child":
-        _child(sys.argv[2:])
-    else:
-        main()
+    main()

@@ -9,6 +9,8 @@ from __future__ import annotations
 import math
 import sys
 
+import pytest
+
 from conftest import REPO, run_bench
 
 from graspfactory.physics.labels import FAILURES
@@ -28,21 +30,25 @@ def is_p(p: float, k: int) -> bool:
 
 
 def test_anchors(tmp_path):
-    """Three cases on the Panda's pad (two SAPIEN ones, each in its own child process, and
-    MuJoCo): each breaks away within the ramp, between half the uniform-pressure capacity and the
-    ramp's end (twice the corner capacity)."""
+    """The Panda's pad, as one box and as 2 x 2 tiles, on a face and an edge, in both engines: every
+    case breaks away within the ramp, in twist below twice the corner lever and in sliding near
+    mu N; the box's face twist lever is its corners' (1.85 times the uniform pressure's), the
+    tiles' is less; and the tiles make more contact points."""
     d = run_bench("studies/bench_anchors.py", [], tmp_path)
     assert (d["mu"], d["mass_kg"], d["ramp_s"]) == (0.5, 1.0, 0.5)
     rows = d["rows"]
-    assert [r["engine"] for r in rows] == ["sapien, PCM on, SAPIEN's tolerance length (0.1)",
-                                           "sapien, PCM off, asked for tolerance length 1.0", "mujoco (multiccd)"]
+    key = [(r["engine"], r["tiles"], r["case"]) for r in rows]
+    assert key == [(e, t, c) for t in ("1x1", "2x2") for e in ("sapien", "mujoco") for c in ("face", "edge")]
     for r in rows:
-        assert r["gripper"] == "franka_panda"
-        assert 0 < r["uniform_Nm"] < r["corner_Nm"]
-        b = r["breakaway_Nm"]
-        assert b is not None and 0.5 * r["uniform_Nm"] < b <= 2 * r["corner_Nm"] * (1 + 1e-6), r
-        assert math.isclose(r["over_uniform"], b / r["uniform_Nm"]) and math.isclose(r["over_corner"], b / r["corner_Nm"])
-    assert rows[-1]["contacts"] >= 1 and all("contacts" not in r for r in rows[:-1])
+        assert r["gripper"] == "franka_panda" and r["load_N"] == 10.0
+        assert 0 < r["lever_mm"] <= 2 * r["corner_mm"] * (1 + 1e-6), r
+        assert r["over_uniform"] == pytest.approx(r["lever_mm"] / r["uniform_mm"])
+        assert 0.9 < r["slide_over_muN"] < 1.3, r  # a 0.5 s ramp overshoots by up to ~15 %
+    face = {(r["engine"], r["tiles"]): r for r in rows if r["case"] == "face"}
+    for e in ("sapien", "mujoco"):
+        assert face[e, "1x1"]["lever_mm"] == pytest.approx(face[e, "1x1"]["corner_mm"], rel=0.15)
+        assert face[e, "2x2"]["lever_mm"] < 0.9 * face[e, "1x1"]["lever_mm"]
+        assert face[e, "2x2"]["contacts"] > face[e, "1x1"]["contacts"]
 
 
 def test_failure_modes(tmp_path):

@@ -8,7 +8,7 @@ import pytest
 from scipy.spatial.transform import Rotation
 
 from conftest import box_corners, box_model, collide_corners, face_grasp
-from graspfactory.physics.hand import VIRTUAL_MASS, hand_model
+from graspfactory.physics.hand import TILE_OVERLAP, VIRTUAL_MASS, Box, hand_model, pad_tiles, tiled
 
 
 @pytest.fixture(scope="module")
@@ -59,6 +59,39 @@ def test_the_description_is_the_collide_stage_s_boxes(grip, params, request):
         np.testing.assert_allclose(described_boxes(hand_model(g, width, params)), collide_corners(g, width), atol=2e-6)
 
 
+@pytest.mark.parametrize("tiles", [(1, 1), (2, 1), (3, 3), (4, 6)])
+def test_tiles_fill_the_pad_box_and_overlap_at_the_seams(tiles, panda, robotiq, params):
+    """A pad's tiles (``pad_tiles``): the count asked for, each as thick as the pad; their union is
+    the pad box (every point of the box is in a tile, no tile reaches out of it); each inner seam
+    is covered TILE_OVERLAP of a cell deep on both sides. The default is the pad as one box, and
+    params from before the setting read as that."""
+    box = Box(np.array([0.003, 0.0, 0.0]), np.array([0.003, 0.01, 0.02]))
+    out = tiled(box, tiles)
+    assert len(out) == tiles[0] * tiles[1]
+    lo = np.min([b.center - b.half for b in out], axis=0)
+    hi = np.max([b.center + b.half for b in out], axis=0)
+    np.testing.assert_allclose(lo, box.center - box.half, atol=1e-15)
+    np.testing.assert_allclose(hi, box.center + box.half, atol=1e-15)
+    assert all(b.half[0] == box.half[0] and b.center[0] == box.center[0] for b in out)
+    pts = box.center + (np.random.default_rng(0).random((2000, 3)) * 2 - 1) * box.half
+    inside = lambda p, b: np.all(np.abs(p - b.center) <= b.half + 1e-15, axis=-1)  # noqa: E731
+    assert np.all(np.any([inside(pts, b) for b in out], axis=0))
+    for axis, n in ((1, tiles[0]), (2, tiles[1])):
+        cell = 2 * box.half[axis] / n
+        for k in range(1, n):  # an inner seam: covered from both sides
+            seam = box.center[axis] - box.half[axis] + k * cell
+            assert any(b.center[axis] + b.half[axis] >= seam + TILE_OVERLAP * cell - 1e-12 for b in out)
+            assert any(b.center[axis] - b.half[axis] <= seam - TILE_OVERLAP * cell + 1e-12 for b in out)
+    for g in (panda, robotiq):
+        assert pad_tiles(params, g) == (1, 1) == pad_tiles({}, g)
+        pad = "left_finger" if g.spec["kinematics"]["type"] == "prismatic" else "left_pad"
+        one = hand_model(g, 0.05, params).link(pad).boxes
+        many = hand_model(g, 0.05, {**params, "pad_tiles": {g.name: list(tiles)}}).link(pad).boxes
+        assert len(many) == len(one) - 1 + tiles[0] * tiles[1]
+        rest = many[len(many) - len(one) + 1:]  # the boxes behind the pad, as they were
+        assert all(np.array_equal(a.center, b.center) and np.array_equal(a.half, b.half) for a, b in zip(rest, one[1:]))
+
+
 def test_masses_couplings_and_start(panda, robotiq, params):
     """The hand weighs the spec's mass and its finger links; a four-bar's pads turn against their
     drivers, its cranks with them, the right side with the left; the start obeys the couplings."""
@@ -100,17 +133,20 @@ def _pose_matrix(pose) -> np.ndarray:
 
 
 @pytest.mark.parametrize("grip", ["panda", "robotiq"])
-@pytest.mark.parametrize("change", [False, True])
+@pytest.mark.parametrize("change", [False, True, "tiles"])
 def test_sapien_builds_the_description(grip, change, params, request, monkeypatch):
     """SAPIEN's articulation has each link's mass, inertia and boxes, each joint's limits and
-    armature, the drives and the couplings of the description, also of one changed on purpose."""
+    armature, the drives and the couplings of the description, also of one changed on purpose and
+    of one with tiled pads (``pad_tiles``)."""
     pytest.importorskip("sapien")
     from graspfactory.physics.engines import sapien as engine
 
     g = request.getfixturevalue(grip)
     width = 0.05
+    if change == "tiles":
+        params = {**params, "pad_tiles": {g.name: [3, 2]}}
     desc = hand_model(g, width, params)
-    if change:
+    if change is True:
         desc = tweaked(desc)
         monkeypatch.setattr(engine, "hand_model", lambda *a: desc)
     scene = engine.new_scene(params, engine.pcm_for(params, g.name))
@@ -142,7 +178,7 @@ def test_sapien_builds_the_description(grip, change, params, request, monkeypatc
             assert (joints[name].stiffness, joints[name].damping) == pytest.approx((drive.stiffness, drive.damping), rel=1e-6)
     for name in desc.finger_drive.joints:
         assert joints[name].force_limit == pytest.approx(desc.finger_drive.force_limit, rel=1e-6)
-    if not change:  # the start: the described boxes, where the palm is
+    if change is not True:  # the start: the described boxes, where the palm is
         boxes = []
         for lk in hand.links.values():
             for sh in lk.get_collision_shapes():
@@ -163,17 +199,19 @@ def test_sapien_builds_the_description(grip, change, params, request, monkeypatc
 
 
 @pytest.mark.parametrize("grip", ["panda", "robotiq"])
-@pytest.mark.parametrize("change", [False, True])
+@pytest.mark.parametrize("change", [False, True, "tiles"])
 def test_mujoco_builds_the_description(grip, change, params, request, monkeypatch):
     """MuJoCo's model has each link's mass, inertia and boxes, each joint's axis, limits and
-    armature, the drives and the couplings of the description, also of one changed on purpose;
-    and each world starts as the description does at its opening."""
+    armature, the drives and the couplings of the description, also of one changed on purpose and
+    of one with tiled pads; and each world starts as the description does at its opening."""
     mujoco = pytest.importorskip("mujoco")
     from graspfactory.physics.engines import mujoco as engine
 
     g = request.getfixturevalue(grip)
+    if change == "tiles":
+        params = {**params, "pad_tiles": {g.name: [3, 2]}}
     desc = hand_model(g, g.max_width, params)
-    if change:
+    if change is True:
         desc = tweaked(desc)
         monkeypatch.setattr(engine, "hand_model", lambda *a: desc)
     widths = np.array([0.01, 0.045, g.max_width - 0.01])

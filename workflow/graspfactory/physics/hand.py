@@ -30,7 +30,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..grippers import Gripper
-from .protocol import AXES, VIRTUAL, bar_radius, finger_force_limit, world_from_gripper_start
+from .protocol import AXES, VIRTUAL, bar_radius, finger_force_limit, per_gripper, world_from_gripper_start
 
 #: kg of a virtual link (and of SAPIEN's fixed base)
 VIRTUAL_MASS = 0.01
@@ -156,10 +156,51 @@ def link_boxes(gripper: Gripper) -> dict:
     return boxes
 
 
+def pad_tiles(params: dict, gripper: Gripper) -> tuple[int, int]:
+    """``evaluate.pad_tiles`` for ``gripper``: (across the pad's width, along its length); (1, 1),
+    the pad as one box, where the params predate the setting (labels stored before it)."""
+    if "pad_tiles" not in params:
+        return (1, 1)
+    n_width, n_length = per_gripper(params, "pad_tiles", gripper.name)
+    return int(n_width), int(n_length)
+
+
+#: how far each tile reaches over an inner seam into its neighbour, as a share of its own size:
+#: tiles that only abut leave their edges exposed at the seams, where MuJoCo's box collision finds
+#: edge-edge contacts whose normals lie in the pad's plane (a part's edge along a seam was held
+#: 1.6 times mu N sideways, bench/studies/bench_anchors.py); overlapping, the pad's face is flat
+#: across the seams. A numerical construction, not a property of the pad
+TILE_OVERLAP = 0.1
+
+
+def tiled(box: Box, tiles: tuple[int, int]) -> tuple[Box, ...]:
+    """A pad box (in its link's axes: x its thickness, y its width, z its length) as ``tiles``
+    (across y, along z) boxes, each as thick as the pad, on a regular grid that fills it; each
+    reaches :data:`TILE_OVERLAP` of its size over an inner seam, never past the pad's own edges
+    (their union is the pad box)."""
+    n_y, n_z = tiles
+    if (n_y, n_z) == (1, 1):
+        return (box,)
+    hx, hy, hz = box.half
+
+    def cells(h: float, n: int) -> list[tuple[float, float]]:
+        edges = np.linspace(-h, h, n + 1)
+        e = TILE_OVERLAP * 2 * h / n
+        return [(max(-h, lo - e), min(h, hi + e)) for lo, hi in zip(edges[:-1], edges[1:])]
+
+    out = []
+    for y0, y1 in cells(hy, n_y):
+        for z0, z1 in cells(hz, n_z):
+            c = box.center + np.array([0.0, (y0 + y1) / 2, (z0 + z1) / 2])
+            out.append(Box(c, np.array([hx, (y1 - y0) / 2, (z1 - z0) / 2]), box.rotation))
+    return tuple(out)
+
+
 def hand_model(gripper: Gripper, width: float, params: dict) -> HandModel:
     """The hand of ``gripper`` open to ``width`` (m), with the evaluate ``params``' drives and
     armature; the palm at the gripper base's start pose for that opening
-    (:func:`~.protocol.world_from_gripper_start`)."""
+    (:func:`~.protocol.world_from_gripper_start`); each pad's box as its ``pad_tiles``
+    (:func:`tiled`)."""
     kin = gripper.spec["kinematics"]
     links, parent = [], None
     for name in VIRTUAL:
@@ -167,6 +208,10 @@ def hand_model(gripper: Gripper, width: float, params: dict) -> HandModel:
         links.append(Link(f"v_{name}", parent, VIRTUAL_MASS, LINK_INERTIA, Joint(jt, np.eye(4), AXES[name])))
         parent = f"v_{name}"
     boxes = link_boxes(gripper)
+    tiles = pad_tiles(params, gripper)
+    for side in ("left", "right"):  # the pad box is each pad link's first (Gripper.pad_link_boxes)
+        name = f"{side}_finger" if kin["type"] == "prismatic" else f"{side}_pad"
+        boxes[name] = tiled(boxes[name][0], tiles) + boxes[name][1:]
     links.append(Link("palm", parent, float(gripper.spec["mass"]), LINK_INERTIA,
                       Joint("fixed", world_from_gripper_start(gripper, width)), boxes["palm"]))
     arm = float(params["finger_armature"])

@@ -1073,6 +1073,36 @@ properties:
           patch_radius)): Hertz's a = sqrt(R d) with R = patch_radius and d the solver's penetration, which
           is a numerical depth (contact offset, iterations, step), not the pads' compression; so this is a
           numerical setting here, and min_patch_radius, a declared radius, is the physical one.
+      pad_tiles:
+        type: [array, object]
+        items: {type: integer, minimum: 1}
+        minItems: 2
+        maxItems: 2
+        additionalProperties: {type: array, items: {type: integer, minimum: 1}, minItems: 2, maxItems: 2}
+        default: {franka_panda: [1, 1], robotiq_2f85: [1, 1]}
+        x-unit: "- (tiles across the pad's width, along its length)"
+        x-source: >
+          [1, 1] is the pad as one box, as every label so far was made. Measured in SAPIEN and MuJoCo
+          (bench/studies/bench_anchors.py; the figures on the docs' decisions page): one box resists twist at
+          its corners; tiles lower that, but not to a uniformly pressed pad's, since both solvers share the
+          normal force freely among contacts that press the same way (nothing ties a tile's share to its
+          compression) and move it outward as the twist grows. So tiles are a measured option here, not yet
+          the pads' twist model
+        description: >
+          Each pad's box as this many boxes on a regular grid that fill it, overlapping a little at the
+          seams (physics.hand.tiled; the same surface, mass and collision geometry for collide and the
+          approach, more contact pairs for the engines), so that a flat contact's friction acts at the tiles'
+          corners rather than the pad's. One pair for every gripper or one per gripper (others:
+          default_pad_tiles).
+      default_pad_tiles:
+        type: array
+        items: {type: integer, minimum: 1}
+        minItems: 2
+        maxItems: 2
+        default: [1, 1]
+        x-unit: "- (tiles)"
+        x-source: "the pad as one box (see pad_tiles)"
+        description: For grippers not named in pad_tiles.
       min_patch_radius:
         type: number
         minimum: 0
