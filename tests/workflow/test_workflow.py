@@ -218,14 +218,37 @@ def test_one_object_one_stage_rebuild_is_identical(second_run):
     assert after["results/grasps/franka_panda/wedge/clusters.zarr/zarr.json"] == \
         before["wedge"]["results/grasps/franka_panda/wedge/clusters.zarr/zarr.json"]  # not asked for
     assert artifact_digests(wd) == digests
-    # The other gripper's stages of that object are now older than its repair store, so a full run
-    # redoes them (Snakemake compares times) -- to the same bytes, and touches no other object.
-    run(["--cores", "2"], wd)
-    assert _mtimes(wd, "wedge")["results/grasps/franka_panda/wedge/clusters.zarr/zarr.json"] > \
-        before["wedge"]["results/grasps/franka_panda/wedge/clusters.zarr/zarr.json"]
     for oid in ("kingpin_nut", "holey"):
         assert _mtimes(wd, oid) == before[oid], oid
+    # The other gripper's stages of that object are now older than its repair store, so a full run
+    # would redo them (Snakemake compares times): a dry run plans those, the object's decompose (not
+    # asked for above), both grippers' evaluate of it and the dataset rules after them, for no other
+    # object. (That a stage run again gives the same bytes is shown above, and for every stage by
+    # the fresh runs' bytes at the end of this file; running them here cost about 30 CPU-s of the
+    # suite.) Then --touch marks them done, so that the tests after this one find a finished run.
+    planned = _planned_jobs(run(["-n", "--cores", "2"], wd))
+    wedge = "gripper={}, object=wedge"
+    assert planned == sorted([("decompose", "object=wedge"),
+                              *((s, wedge.format("franka_panda")) for s in ("sample", "collide", "cluster", "evaluate")),
+                              ("evaluate", wedge.format("robotiq_2f85")),
+                              *((r, f"gripper={g}") for r in ("merge", "stats") for g in ("franka_panda", "robotiq_2f85")),
+                              ("report", ""), ("all", "")]), planned
+    run(["--touch", "--cores", "1"], wd)
+    p = run(["-n", "--cores", "1"], wd)
+    assert "Nothing to be done" in p.stdout + p.stderr
     assert artifact_digests(wd) == digests
+
+
+def _planned_jobs(p: subprocess.CompletedProcess) -> list[tuple[str, str]]:
+    """(rule, wildcards) of every job a Snakemake dry run printed, sorted."""
+    jobs = []
+    for line in (p.stdout + p.stderr).splitlines():
+        s = line.strip()
+        if s.startswith(("rule ", "localrule ")) and s.endswith(":"):
+            jobs.append([s.split()[1][:-1], ""])
+        elif s.startswith("wildcards:") and jobs:
+            jobs[-1][1] = s.split(":", 1)[1].strip()
+    return sorted(tuple(j) for j in jobs)
 
 
 @pytest.mark.validation
