@@ -31,6 +31,14 @@ Beside each twist, its **lever** (breakaway / (mu N), m) and the analytic ones:
   edge and the cylinder, a line along the pad's length (a quarter of the length); on a corner, 0;
 - the **corner** lever, the rectangle's half diagonal (all the load at the pad's four corners).
 
+And, in MuJoCo, the **spread** of the contact points' normal forces on the last step before the
+twist broke away: the largest over the mean (1 where every point carries an even share). A solver
+chooses how the load is shared among points that press the same way (the part cannot tilt on the
+pad: nothing ties a point's share to its own compression), and a twist that nears the even
+share's capacity finds the load moved outward, to the points that resist it most. (Not for
+SAPIEN: PhysX reports a patch's normal impulse on its points as its Gauss-Seidel passes left them,
+on a flat pad all on one point, which says nothing about the pressure.)
+
 ``--smoke`` (seconds, what the tests run): the Panda, tiles 1x1 and 2x2, the face and the edge, one
 load, a 0.5 s ramp. Prints a table and writes bench/results/NAME.json.
 """
@@ -152,8 +160,8 @@ def _sapien(gripper, boxes, case, test, load, mu, ramp, params) -> dict:
         body.add_force_torque(f, np.array([v if test == "twist" else 0.0, 0.0, 0.0], dtype=np.float32))
         scene.step()
         if _moved(test, q() - q0):
-            return {"breakaway": float(v), "contacts": contacts}
-    return {"breakaway": None, "contacts": contacts}
+            return {"breakaway": float(v), "contacts": contacts, "spread": None}
+    return {"breakaway": None, "contacts": contacts, "spread": None}
 
 
 def _mujoco(gripper, boxes, case, test, load, mu, ramp, params) -> dict:
@@ -183,13 +191,26 @@ def _mujoco(gripper, boxes, case, test, load, mu, ramp, params) -> dict:
         mujoco.mj_step(m, d)
     q0, top = float(d.qpos[1]), 2.0 * mu * load * (_corner(gripper) if test == "twist" else 1.0)
     contacts = int(d.ncon)
+    spread, c6 = None, np.zeros(6)
     for k in range(int(ramp / dt)):
         v = top * (k + 1) * dt / ramp
         d.xfrc_applied[1, 1 if test == "slide" else 3] = v
         mujoco.mj_step(m, d)
         if _moved(test, float(d.qpos[1]) - q0):
-            return {"breakaway": float(v), "contacts": contacts}
-    return {"breakaway": None, "contacts": contacts}
+            return {"breakaway": float(v), "contacts": contacts, "spread": spread}
+        normals = []
+        for i in range(d.ncon):
+            mujoco.mj_contactForce(m, d, i, c6)
+            normals.append(float(c6[0]))
+        spread = _spread(normals)
+    return {"breakaway": None, "contacts": contacts, "spread": spread}
+
+
+def _spread(normals: list[float]) -> float | None:
+    """The largest contact point's normal force over the mean (1: an even share; with n points, n
+    at most): how far the solver has moved the load among the points."""
+    n = np.asarray(normals, dtype=np.float64)
+    return float(n.max() / n.mean()) if n.size and n.mean() > 0 else None
 
 
 def _corner(gripper) -> float:
@@ -244,12 +265,12 @@ def main(argv: list[str] | None = None) -> None:
                                      "over_uniform": lever / uni if lever is not None and uni > 0 else None,
                                      "slide_breakaway_N": sl["breakaway"],
                                      "slide_over_muN": None if sl["breakaway"] is None else sl["breakaway"] / mun,
-                                     "contacts": tw["contacts"]})
+                                     "contacts": tw["contacts"], "twist_spread": tw["spread"]})
                         r = rows[-1]
                         print(f"{gname} {engine} {r['tiles']} {case} {load:g} N: lever {r['lever_mm']} mm, "
                               f"slide {r['slide_over_muN']}", flush=True)
     print(table(rows, ["gripper", "engine", "tiles", "case", "load_N", "lever_mm", "uniform_mm", "over_uniform",
-                       "slide_over_muN", "contacts"]))
+                       "slide_over_muN", "contacts", "twist_spread"]))
     print("json:", write_json(args.name, {"mu": args.mu, "mass_kg": MASS, "ramp_s": args.ramp, "twist_deg": TWIST_DEG,
                                           "slide_m": SLIDE_M, "rows": rows}, args))
 
