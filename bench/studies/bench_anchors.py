@@ -259,7 +259,8 @@ def main(argv: list[str] | None = None) -> None:
                         lever = tw["breakaway"] / mun if tw["breakaway"] is not None else None
                         uni = uniform_lever(g, case)
                         rows.append({"gripper": gname, "engine": engine, "tiles": f"{tiles[0]}x{tiles[1]}",
-                                     "case": case, "load_N": load, "twist_breakaway_Nm": tw["breakaway"],
+                                     "case": case, "load_N": int(load) if float(load).is_integer() else load,
+                                     "twist_breakaway_Nm": tw["breakaway"],
                                      "lever_mm": None if lever is None else 1e3 * lever,
                                      "uniform_mm": 1e3 * uni, "corner_mm": 1e3 * _corner(g),
                                      "over_uniform": lever / uni if lever is not None and uni > 0 else None,
