@@ -40,3 +40,13 @@ paper_split_test:
   value: 353
   unit: objects
   source: "GraspFactory paper, Section 3.5 (Model Training); ../shared/paper/graspfactory.tex"
+rigid_punch_twist_over_uniform:
+  what: "Twist lever of a rigid flat circular punch on an elastic half-space over a uniformly pressed disc's: (pi a / 4) / (2 a / 3), the most a real flat pad's pressure gives"
+  value: 1.18
+  unit: "-"
+  source: "K. L. Johnson, Contact Mechanics (1985), ch. 3 (Boussinesq's pressure under a rigid flat punch, p = P / (2 pi a sqrt(a^2 - r^2))); the ratio computed from it"
+pad_twist_band_low:
+  what: "The lower end of the band a flat pad's twist capacity must lie in, over its overlap region's under uniform pressure"
+  value: 0.88
+  unit: "-"
+  source: "the project's acceptance band for a pad contact model (the issue 'Labels a real hand would give'): 1 minus the 12% by which the rigid punch's 1.18 lies above 1"

@@ -167,9 +167,9 @@ def pad_tiles(params: dict, gripper: Gripper) -> tuple[int, int]:
 
 #: how far each tile reaches over an inner seam into its neighbour, as a share of its own size:
 #: tiles that only abut leave their edges exposed at the seams, where MuJoCo's box collision finds
-#: edge-edge contacts whose normals lie in the pad's plane (a part's edge along a seam was held
-#: 1.6 times mu N sideways, bench/studies/bench_anchors.py); overlapping, the pad's face is flat
-#: across the seams. A numerical construction, not a property of the pad
+#: edge-edge contacts whose normals lie in the pad's plane (a part's corner where the seams of 2 x 2
+#: tiles cross was held 1.7 times mu N sideways, bench/studies/bench_anchors.py); overlapping, the
+#: pad's face is flat across the seams. A numerical construction, not a property of the pad
 TILE_OVERLAP = 0.1
 
 
