@@ -21,8 +21,9 @@ in MuJoCo. Parts: a 10 cm cube's face (the contact is the pad's rectangle), the 
 diagonal on the normal (a corner at the pad's centre), and a cylinder of radius 20 mm (a 96-sided
 hull, axis along the pad's length). A torque about the normal (or a force along the width) ramps
 from 0 to twice the corner capacity (twice mu N) over ``--ramp`` s; the breakaway is the value when
-the part has turned 0.1 degree (moved 0.1 mm): a few per cent above the true one, by the ramp's
-increase while the part starts to move.
+the part has turned 1 degree (moved 1 mm): a few per cent above the true one, by the ramp's
+increase while the part starts to move. (At 0.1 degree and 0.1 mm MuJoCo's soft contacts had
+crept that far well before sliding, on spring tiles at 70 N at 0.44 mu N.)
 
 Beside each twist, its **lever** (breakaway / (mu N), m) and the analytic ones:
 
@@ -39,8 +40,18 @@ share's capacity finds the load moved outward, to the points that resist it most
 SAPIEN: PhysX reports a patch's normal impulse on its points as its Gauss-Seidel passes left them,
 on a flat pad all on one point, which says nothing about the pressure.)
 
-``--smoke`` (seconds, what the tests run): the Panda, tiles 1x1 and 2x2, the face and the edge, one
-load, a 0.5 s ramp. Prints a table and writes bench/results/NAME.json.
+**Tiles on springs** (a tiling written ``3x3s``): each tile is a body of its own on a prismatic
+joint along the normal with a spring (PhysX: an articulation drive, implicit; MuJoCo: the joint's
+stiffness, which MuJoCo integrates explicitly, so each tile's joint gets armature enough for its
+period to span ``--period-steps`` steps), critically damped, no further out than the pad's face: a
+Winkler foundation whose spring is the elastomer under the tile, k = E A / h, ``--modulus`` E
+(default 3.6 MPa: Shore A 60 by Gent's relation, E = 0.0981 (56 + 7.66 S) / (0.137505 (254 - 2.54 S))
+MPa, A. N. Gent, Trans. Inst. Rubber Ind. 34, 1958; the pads' hardness is an estimate, Shore A
+40-80 giving 1.5 to 8.1 MPa) and ``--layer`` h (default 2 mm, an estimate: neither pad's elastomer
+thickness is published). Each tile's load then follows its compression, not the solver's choice.
+
+``--smoke`` (seconds, what the tests run): the Panda, tiles 1x1, 2x2 and 2x2s, the face and the
+edge, one load. Prints a table and writes bench/results/NAME.json.
 """
 
 from __future__ import annotations
@@ -60,12 +71,18 @@ GRIPPERS = REPO / "data" / "grippers"
 #: one given to its other axes in MuJoCo (its joints lock them; SAPIEN locks them exactly)
 MASS, I_TWIST = 1.0, 1e-4
 #: what counts as moved: a twist of this many degrees, or a slide of this many metres
-TWIST_DEG, SLIDE_M = 0.1, 1e-4
+TWIST_DEG, SLIDE_M = 1.0, 1e-3
 #: m: the part cube's half size and the cylinder's radius
 CUBE, RADIUS = 0.05, 0.02
 CASES = ("face", "edge", "corner", "cylinder")
+#: kg: a tile on a spring (its elastomer's share is less than a gram: heavier, for PhysX's mass ratios)
+TILE_MASS = 0.01
+#: m: how far a tile on a spring may be pushed into the pad
+TRAVEL = 0.002
+#: MuJoCo's collision bits of a pad's boxes: they touch the part, never each other
+TILE_PAIR = 'contype="2" conaffinity="1"'
 #: what --smoke changes (explicit options still win)
-SMOKE = {"grippers": ["franka_panda"], "tiles": ["1x1", "2x2"], "cases": ["face", "edge"], "loads": [10.0], "ramp": 0.5}
+SMOKE = {"grippers": ["franka_panda"], "tiles": ["1x1", "2x2", "2x2s"], "cases": ["face", "edge"], "loads": [10.0]}
 
 
 def part_hull(case: str) -> np.ndarray:
@@ -113,11 +130,11 @@ def _moved(test: str, q: float) -> bool:
     return np.degrees(abs(q)) > TWIST_DEG if test == "twist" else abs(q) > SLIDE_M
 
 
-def _sapien(gripper, boxes, case, test, load, mu, ramp, params) -> dict:
+def _sapien(gripper, boxes, case, test, load, mu, ramp, params, springs=None) -> dict:
     import sapien
     import sapien.physx as px
 
-    from graspfactory.physics.engines.sapien import new_scene, pcm_for
+    from graspfactory.physics.engines.sapien import HAND_GROUP, new_scene, pcm_for
 
     scene = new_scene({**params, "gravity": 0.0}, pcm_for(params, gripper.name))
     mat = px.PhysxMaterial(mu, mu, 0.0)
@@ -125,10 +142,30 @@ def _sapien(gripper, boxes, case, test, load, mu, ramp, params) -> dict:
     builder = scene.create_articulation_builder()
     root = builder.create_link_builder(None)
     root.set_mass_and_inertia(0.01, sapien.Pose(), np.full(3, 1e-5))
-    for b in boxes:
-        root.add_box_collision(sapien.Pose(b.center), b.half, material=mat)
-    for e in builder.build_entities(fix_root_link=True):
+    for i, b in enumerate(boxes):
+        if springs is None:
+            root.add_box_collision(sapien.Pose(b.center), b.half, material=mat)
+            continue
+        # a tile on its own spring along the normal (x, into the pad), no further out than the face
+        lk = builder.create_link_builder(root)
+        lk.set_joint_name(f"tile{i}")
+        lk.set_joint_properties("prismatic", [[0.0, TRAVEL]], sapien.Pose(b.center), sapien.Pose())
+        lk.set_mass_and_inertia(springs["mass"], sapien.Pose(), np.full(3, 1e-6))
+        lk.add_box_collision(sapien.Pose(), b.half, material=mat)
+    ents = builder.build_entities(fix_root_link=True)
+    for e in ents:  # the tiles overlap at the seams: they never touch each other (the hand's rule)
+        for sh in e.components[0].get_collision_shapes():
+            g = list(sh.get_collision_groups())
+            sh.set_collision_groups([g[0], g[1], g[2] | HAND_GROUP, g[3]])
+    for e in ents:
         scene.add_entity(e)
+    if springs is not None:
+        art = ents[0].components[0].articulation
+        for j in art.active_joints:
+            j.set_drive_properties(springs["k"], springs["c"], 1e6, "force")
+            j.set_drive_target(0.0)
+        for lk in art.links:
+            lk.set_disable_gravity(True)
     body = px.PhysxRigidDynamicComponent()
     body.attach(px.PhysxCollisionShapeConvexMesh(part_hull(case).astype(np.float32), np.ones(3, dtype=np.float32), mat))
     body.set_mass(MASS)
@@ -164,14 +201,20 @@ def _sapien(gripper, boxes, case, test, load, mu, ramp, params) -> dict:
     return {"breakaway": None, "contacts": contacts, "spread": None}
 
 
-def _mujoco(gripper, boxes, case, test, load, mu, ramp, params) -> dict:
+def _mujoco(gripper, boxes, case, test, load, mu, ramp, params, springs=None) -> dict:
     import mujoco
 
     from graspfactory.physics.engines.mujoco import settings
 
     mj = settings(params)
     f = lambda v: " ".join(repr(float(x)) for x in np.ravel(v))  # noqa: E731
-    pad = "".join(f'<geom type="box" pos="{f(b.center)}" size="{f(b.half)}"/>' for b in boxes)
+    if springs is None:
+        pad = "".join(f'<geom type="box" pos="{f(b.center)}" size="{f(b.half)}" {TILE_PAIR}/>' for b in boxes)
+    else:  # each tile a body on its own spring along the normal, no further out than the face
+        pad = "".join(f'<body pos="{f(b.center)}"><joint type="slide" axis="1 0 0" limited="true" range="0 {TRAVEL!r}" '
+                      f'stiffness="{springs["k"]!r}" damping="{springs["c"]!r}" armature="{springs["armature"]!r}"/>'
+                      f'<inertial pos="0 0 0" mass="{springs["mass"]!r}" diaginertia="1e-6 1e-6 1e-6"/>'
+                      f'<geom type="box" size="{f(b.half)}" {TILE_PAIR}/></body>' for b in boxes)
     second = '<joint type="hinge" axis="1 0 0"/>' if test == "twist" else '<joint type="slide" axis="0 1 0"/>'
     xml = f"""<mujoco><option timestep="{float(mj['dt'])!r}" gravity="0 0 0" integrator="implicitfast"
       cone="{mj['cone']}" impratio="{float(mj['impratio'])!r}" solver="{mj['solver']}"
@@ -181,22 +224,24 @@ def _mujoco(gripper, boxes, case, test, load, mu, ramp, params) -> dict:
       <asset><mesh name="part" vertex="{f(part_hull(case))}"/></asset>
       <worldbody>{pad}
       <body name="part" pos="-0.0002 0 0"><joint type="slide" axis="1 0 0"/>{second}
-      <inertial pos="0 0 0" mass="{MASS}" diaginertia="{I_TWIST} 1 1"/><geom type="mesh" mesh="part"/></body>
+      <inertial pos="0 0 0" mass="{MASS}" diaginertia="{I_TWIST} 1 1"/><geom type="mesh" mesh="part" contype="1" conaffinity="2"/></body>
       </worldbody></mujoco>"""
     m = mujoco.MjModel.from_xml_string(xml)
     d = mujoco.MjData(m)
     dt = float(mj["dt"])
-    d.xfrc_applied[1, 0] = load
+    part = mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_BODY, "part")
+    qi = int(m.jnt_qposadr[m.body_jntadr[part] + 1])  # the part's second joint (twist or slide)
+    d.xfrc_applied[part, 0] = load
     for _ in range(int(0.25 / dt)):
         mujoco.mj_step(m, d)
-    q0, top = float(d.qpos[1]), 2.0 * mu * load * (_corner(gripper) if test == "twist" else 1.0)
+    q0, top = float(d.qpos[qi]), 2.0 * mu * load * (_corner(gripper) if test == "twist" else 1.0)
     contacts = int(d.ncon)
     spread, c6 = None, np.zeros(6)
     for k in range(int(ramp / dt)):
         v = top * (k + 1) * dt / ramp
-        d.xfrc_applied[1, 1 if test == "slide" else 3] = v
+        d.xfrc_applied[part, 1 if test == "slide" else 3] = v
         mujoco.mj_step(m, d)
-        if _moved(test, float(d.qpos[1]) - q0):
+        if _moved(test, float(d.qpos[qi]) - q0):
             return {"breakaway": float(v), "contacts": contacts, "spread": spread}
         normals = []
         for i in range(d.ncon):
@@ -218,6 +263,20 @@ def _corner(gripper) -> float:
     return 0.5 * float(np.hypot(pad["width"], pad["length"]))
 
 
+def _springs(gripper, tiles, args, params) -> dict:
+    """Each tile's spring along the normal: a layer of modulus ``--modulus`` and thickness
+    ``--layer`` under the tile's share of the pad (k = E A / h, a Winkler foundation), critically
+    damped; MuJoCo integrates a joint's stiffness explicitly, so each tile's joint gets the
+    armature that keeps its period ``--period-steps`` time steps long."""
+    pad = gripper.spec["pad"]
+    area = pad["width"] * pad["length"] / (tiles[0] * tiles[1])
+    k = args.modulus * area / args.layer
+    mass = TILE_MASS
+    dt = float(params["dt"])
+    armature = max(0.0, k * (args.period_steps * dt / (2 * np.pi)) ** 2 - mass)
+    return {"k": float(k), "mass": mass, "armature": float(armature), "c": float(2.0 * np.sqrt(k * (mass + armature)))}
+
+
 def _tiles(text: str) -> tuple[int, int]:
     a, b = text.lower().split("x")
     return int(a), int(b)
@@ -226,12 +285,16 @@ def _tiles(text: str) -> tuple[int, int]:
 def main(argv: list[str] | None = None) -> None:
     ap = argparse.ArgumentParser()
     ap.add_argument("--grippers", nargs="+", default=["franka_panda", "robotiq_2f85"])
-    ap.add_argument("--tiles", nargs="+", default=["1x1", "2x2", "3x3", "4x4"],
-                    help="pad tilings, across the width x along the length")
+    ap.add_argument("--tiles", nargs="+", default=["1x1", "2x2", "3x3", "4x4", "3x3s", "4x4s"],
+                    help="pad tilings, across the width x along the length; a trailing s: each tile on a spring")
     ap.add_argument("--cases", nargs="+", default=list(CASES), choices=CASES)
     ap.add_argument("--loads", nargs="+", type=float, default=[10.0, 70.0], help="N pressing the part on the pad")
     ap.add_argument("--mu", type=float, default=0.5)
     ap.add_argument("--ramp", type=float, default=2.0, help="s over which the torque or force ramps")
+    ap.add_argument("--modulus", type=float, default=3.6e6, help="Pa: the pads' elastomer (tiles on springs)")
+    ap.add_argument("--layer", type=float, default=0.002, help="m: the elastomer's thickness (tiles on springs)")
+    ap.add_argument("--period-steps", type=float, default=12.0,
+                    help="MuJoCo: a spring tile's period in time steps (sets its armature)")
     ap.add_argument("--engines", nargs="+", default=["sapien", "mujoco"], choices=["sapien", "mujoco"])
     ap.add_argument("--name", default="anchors")
     if "--smoke" in (sys.argv[1:] if argv is None else argv):
@@ -247,18 +310,20 @@ def main(argv: list[str] | None = None) -> None:
     for gname in args.grippers:
         g = load_gripper(GRIPPERS / gname)
         p = {**params, "position_iterations_used": position_iterations(params, gname)}
-        for tiles in map(_tiles, args.tiles):
+        for name in args.tiles:
+            tiles = _tiles(name.rstrip("s"))
             boxes = pad_boxes(g, tiles)
+            springs = _springs(g, tiles, args, p) if name.endswith("s") else None
             for engine in args.engines:
                 fn = _sapien if engine == "sapien" else _mujoco
                 for case in args.cases:
                     for load in args.loads:
-                        tw = fn(g, boxes, case, "twist", load, args.mu, args.ramp, p)
-                        sl = fn(g, boxes, case, "slide", load, args.mu, args.ramp, p)
+                        tw = fn(g, boxes, case, "twist", load, args.mu, args.ramp, p, springs)
+                        sl = fn(g, boxes, case, "slide", load, args.mu, args.ramp, p, springs)
                         mun = args.mu * load
                         lever = tw["breakaway"] / mun if tw["breakaway"] is not None else None
                         uni = uniform_lever(g, case)
-                        rows.append({"gripper": gname, "engine": engine, "tiles": f"{tiles[0]}x{tiles[1]}",
+                        rows.append({"gripper": gname, "engine": engine, "tiles": name,
                                      "case": case, "load_N": int(load) if float(load).is_integer() else load,
                                      "twist_breakaway_Nm": tw["breakaway"],
                                      "lever_mm": None if lever is None else 1e3 * lever,

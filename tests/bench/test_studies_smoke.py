@@ -30,25 +30,27 @@ def is_p(p: float, k: int) -> bool:
 
 
 def test_anchors(tmp_path):
-    """The Panda's pad, as one box and as 2 x 2 tiles, on a face and an edge, in both engines: every
-    case breaks away within the ramp, in twist below twice the corner lever and in sliding near
-    mu N; the box's face twist lever is its corners' (1.85 times the uniform pressure's), the
-    tiles' is less; and the tiles make more contact points."""
+    """The Panda's pad, as one box, as 2 x 2 tiles and as 2 x 2 tiles on springs, on a face and an
+    edge, in both engines: every case breaks away within the ramp, in twist below twice the corner
+    lever and in sliding near mu N; the box's face twist lever is its corners' (1.85 times the
+    uniform pressure's), the tiles' is less, on springs less again; the tiles make more contact
+    points."""
     d = run_bench("studies/bench_anchors.py", [], tmp_path)
-    assert (d["mu"], d["mass_kg"], d["ramp_s"]) == (0.5, 1.0, 0.5)
+    assert (d["mu"], d["mass_kg"], d["ramp_s"]) == (0.5, 1.0, 2.0)
     rows = d["rows"]
     key = [(r["engine"], r["tiles"], r["case"]) for r in rows]
-    assert key == [(e, t, c) for t in ("1x1", "2x2") for e in ("sapien", "mujoco") for c in ("face", "edge")]
+    assert key == [(e, t, c) for t in ("1x1", "2x2", "2x2s") for e in ("sapien", "mujoco") for c in ("face", "edge")]
     for r in rows:
         assert r["gripper"] == "franka_panda" and r["load_N"] == 10.0
         assert 0 < r["lever_mm"] <= 2 * r["corner_mm"] * (1 + 1e-6), r
         assert r["over_uniform"] == pytest.approx(r["lever_mm"] / r["uniform_mm"])
-        assert 0.9 < r["slide_over_muN"] < 1.3, r  # a 0.5 s ramp overshoots by up to ~15 %
+        assert 0.9 < r["slide_over_muN"] < 1.2, r  # the ramp overshoots by up to ~10 %
     face = {(r["engine"], r["tiles"]): r for r in rows if r["case"] == "face"}
     for e in ("sapien", "mujoco"):
         assert face[e, "1x1"]["lever_mm"] == pytest.approx(face[e, "1x1"]["corner_mm"], rel=0.15)
         assert face[e, "2x2"]["lever_mm"] < 0.9 * face[e, "1x1"]["lever_mm"]
         assert face[e, "2x2"]["contacts"] > face[e, "1x1"]["contacts"]
+        assert face[e, "2x2s"]["lever_mm"] < face[e, "2x2"]["lever_mm"]
 
 
 def test_failure_modes(tmp_path):
