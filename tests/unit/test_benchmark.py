@@ -278,6 +278,88 @@ def test_the_prior_baseline_runs_as_a_generator(dataset, tmp_path):
     assert "| box |" in (out / "benchmark.md").read_text()
 
 
+def _box_turns() -> list[np.ndarray]:
+    """The box's own turns (its frame's axes' signs, two at a time): a grasp turned by one is the
+    same grasp on the box."""
+    out = []
+    for s in ((1, 1, 1), (1, -1, -1), (-1, 1, -1), (-1, -1, 1)):
+        T = np.eye(4)
+        T[:3, :3] = np.diag(s)
+        out.append(T)
+    return out
+
+
+def _same_grasp_up_to(poses: np.ndarray, reference: np.ndarray, turns: list[np.ndarray]) -> bool:
+    """Each pose is one of ``reference`` turned by one of ``turns`` (or by that and the hand's
+    half turn about its approach)."""
+    candidates = [t @ r @ h for t in turns for r in reference for h in (np.eye(4), RZ_PI)]
+    return all(any(np.allclose(p, c, atol=1e-6) for c in candidates) for p in poses)
+
+
+def test_retrieval_carries_the_nearest_training_parts_grasps_over_aligned(dataset, panda):
+    """The retrieval baseline on a test box finds the training box (the only training object), and
+    returns its two successful grasps carried over by the box's own turns (its principal frame's
+    sign ambiguity), none colliding, none of the failed one; on the box turned and moved, the same
+    grasps turned and moved with it; seeded; and a dataset whose train split has no successful
+    grasp is refused."""
+    ds = graspfactory.load(dataset)
+    train = ds.object("box_train")
+    ok = train.success & train.evaluated
+    reference = train.poses[ok]
+    obj = ds.object("box")
+    mesh, config = obj.mesh(), ds.meta["config"]
+    poses, widths = baselines.retrieval(None, 5, 0, mesh=mesh, gripper=panda, config=config, dataset=ds, object_id="box")
+    assert poses.shape == (2, 4, 4) and sorted(widths.tolist()) == sorted(train.grasps["width"][ok].tolist())
+    assert not collides(mesh, panda, poses, widths, config["collide"]).any()
+    assert _same_grasp_up_to(poses, reference, _box_turns())
+    # the box turned and moved: the grasps come with it
+    M = trimesh.transformations.random_rotation_matrix(np.random.default_rng(3).random(3))
+    M[:3, 3] = [0.2, -0.1, 0.05]
+    moved = mesh.copy().apply_transform(M)
+    p2, w2 = baselines.retrieval(None, 2, 0, mesh=moved, gripper=panda, config=config, dataset=ds, object_id="box")
+    assert len(p2) == 2 and not collides(moved, panda, p2, w2, config["collide"]).any()
+    assert _same_grasp_up_to(p2, reference, [M @ t for t in _box_turns()])
+    again = baselines.retrieval(None, 1, 0, mesh=mesh, gripper=panda, config=config, dataset=ds, object_id="box")
+    assert np.array_equal(again[0], baselines.retrieval(None, 1, 0, mesh=mesh, gripper=panda, config=config,
+                                                        dataset=ds, object_id="box")[0])
+
+    class NoTrain:
+        path = "none"
+
+        def split(self, name):
+            return []
+
+    with pytest.raises(InputError, match="train split has no object with a successful"):
+        baselines.retrieval(None, 1, 0, mesh=mesh, gripper=panda, config=config, dataset=NoTrain(), object_id="box")
+
+
+def test_the_shape_descriptor_sees_size_and_shape_not_pose():
+    """A box's descriptor is its own turned and moved (to sampling noise), farther from a box of
+    other sides, and farther still from a cylinder of the same size."""
+    box = trimesh.creation.box(BOX)
+    M = trimesh.transformations.random_rotation_matrix(np.random.default_rng(1).random(3))
+    M[:3, 3] = [1.0, 2.0, 3.0]
+    rng = lambda: np.random.default_rng(0)  # noqa: E731
+    a = baselines.shape(box, rng())
+    b = baselines.shape(box.copy().apply_transform(M), rng())
+    c = baselines.shape(trimesh.creation.box((0.06, 0.03, 0.04)), rng())
+    d = baselines.shape(trimesh.creation.cylinder(0.02, 0.05), rng())
+    assert baselines.shape_distance(a, b) < 0.05
+    assert baselines.shape_distance(a, b) < baselines.shape_distance(a, c) < baselines.shape_distance(a, d)
+    np.testing.assert_allclose(b.frame[:3, 3], M[:3, 3], atol=1e-9)
+
+
+def test_the_retrieval_baseline_runs_as_a_generator(dataset, tmp_path):
+    """Through the benchmark: the training box's successful grasps, carried over, hold the test box."""
+    out = tmp_path / "out"
+    rc = main(["benchmark", str(dataset), "--gripper", G, "--generator", "graspfactory.benchmark.baselines:retrieval",
+               "--grasps", "2", "--objects", "box", "--out", str(out)])
+    assert rc == 0
+    box = json.loads((out / "benchmark.json").read_text())["objects"]["box"]
+    assert box["status"] == "ok" and box["grasps"] == 4 and box["collision_rate"] == 0.0
+    assert box["success_rate"] == 1.0  # across the box's faces, from whichever side its turn gives
+
+
 # --- refusals ---------------------------------------------------------------------------------------
 
 def test_a_dataset_without_a_setting_it_needs_is_refused_by_name(dataset):

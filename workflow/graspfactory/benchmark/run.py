@@ -62,7 +62,7 @@ SECTIONS = ("seed", "repair", "decompose", "evaluate", "collide", "cluster")
 #: what a predictions folder's files may end with (the formats ``read_grasp_file`` reads)
 PREDICTION_SUFFIXES = (".npz", ".npy", ".h5", ".hdf5", ".zarr")
 #: what a generator may ask for by naming it as a keyword (or take all with ``**kwargs``)
-CONTEXT = ("mesh", "gripper", "config", "object_id")
+CONTEXT = ("mesh", "gripper", "config", "object_id", "dataset")
 
 
 # --- the dataset's settings -------------------------------------------------------------------------
@@ -149,7 +149,10 @@ def call_generator(fn: Callable, points: np.ndarray, n: int, seed: int,
     """``fn(points, n, seed, **kw)``, ``kw`` the part of ``context`` (:data:`CONTEXT`) its signature
     names (all of it for ``**kwargs``): ``mesh`` (the dataset's repaired mesh, a
     ``trimesh.Trimesh`` in metres, object frame), ``gripper`` (:class:`~graspfactory.grippers.
-    Gripper`), ``config`` (the dataset's config as it recorded it), ``object_id``.
+    Gripper`), ``config`` (the dataset's config as it recorded it), ``object_id``, ``dataset`` (the
+    dataset being scored, as :func:`graspfactory.load` opens it: for a generator that learns from
+    its train split, as the retrieval baseline does; reading a test object's labels would defeat
+    the benchmark).
 
     Returns its (poses (n, 4, 4) float64 ``object_from_gripper``, widths (n,) float64 m, or None:
     the hand closes from fully open), checked for shape and finiteness."""
@@ -304,7 +307,7 @@ def _score_object(ds, object_id: str, *, seeds_: Sequence[int], grasps: int, gri
                     rng = seeds.rng_for(settings["seed"], object_id, "benchmark", "points")
                     cloud = np.asarray(trimesh.sample.sample_surface(mesh, points, seed=rng)[0], np.float64)
                 context = {"mesh": mesh.copy(), "gripper": gripper, "config": copy.deepcopy(config),
-                           "object_id": object_id}
+                           "object_id": object_id, "dataset": ds}
                 poses, widths = call_generator(generator, cloud.copy(), grasps, seed, context)
                 path = write_npz(out / "predictions" / str(seed) / f"{object_id}.npz",
                                  {"poses": poses} if widths is None else {"poses": poses, "widths": widths})
