@@ -363,6 +363,8 @@ def test_the_retrieval_baseline_runs_as_a_generator(dataset, tmp_path):
 # --- refusals ---------------------------------------------------------------------------------------
 
 def test_a_dataset_without_a_setting_it_needs_is_refused_by_name(dataset):
+    """Settings today's code reads and the dataset lacks are refused, each named; so are settings
+    it no longer knows; but not those whose absence means what their default does."""
     config = graspfactory.load(dataset).meta["config"]
     assert dataset_settings(config, G)["evaluate"] == config["evaluate"]
     older = copy.deepcopy(config)
@@ -382,6 +384,10 @@ def test_a_dataset_without_a_setting_it_needs_is_refused_by_name(dataset):
     with pytest.raises(InputError, match="no protocol for my_hand"):
         dataset_settings(config, "my_hand")
     assert dataset_settings({"sample": config["sample"]}, G, ("sample",)) == {"sample": config["sample"]}
+    # a setting whose absence means its default (the pads as one box, as before it existed) is no refusal
+    before_tiles = copy.deepcopy(config)
+    del before_tiles["evaluate"]["pad_tiles"], before_tiles["evaluate"]["default_pad_tiles"]
+    assert "pad_tiles" not in dataset_settings(before_tiles, G)["evaluate"]
 
 
 def test_another_grippers_dataset_one_seed_or_a_missing_seed_folder_stops_with_one_line(dataset, tmp_path, capsys):

@@ -59,6 +59,10 @@ FORMAT = "graspfactory-benchmark/1"
 #: the config sections the benchmark reads: the simulation's (``evaluate``, ``repair``,
 #: ``decompose``, ``seed``), the collision check's and the clustering metric's
 SECTIONS = ("seed", "repair", "decompose", "evaluate", "collide", "cluster")
+#: settings added after datasets were made whose absence means what their default does (the code
+#: reads a missing one as the behaviour from before it existed): a dataset without them is scored
+#: as it was made, not refused
+SAME_WHEN_ABSENT = ("evaluate.pad_tiles", "evaluate.default_pad_tiles")
 #: what a predictions folder's files may end with (the formats ``read_grasp_file`` reads)
 PREDICTION_SUFFIXES = (".npz", ".npy", ".h5", ".hdf5", ".zarr")
 #: what a generator may ask for by naming it as a keyword (or take all with ``**kwargs``)
@@ -85,7 +89,8 @@ def dataset_settings(config: dict | None, gripper: str, sections: Sequence[str] 
 
     Refuses (:class:`~graspfactory.errors.InputError`, naming every one) a setting that today's
     code reads and the dataset does not record (today's schema has a default for it: filling the
-    default in would score with a setting the labels were not made with), a recorded setting that
+    default in would score with a setting the labels were not made with; but for
+    :data:`SAME_WHEN_ABSENT`, whose absence the code reads as what was done before them), a recorded setting that
     today's schema no longer knows or allows, and a gripper without a protocol in
     ``evaluate.protocols``."""
     if not config:
@@ -98,7 +103,7 @@ def dataset_settings(config: dict | None, gripper: str, sections: Sequence[str] 
         validate(filled, CONFIG_SCHEMA, "the dataset's config")
     except ConfigError as e:
         problems += [x.split(": ", 1)[-1] for x in e.errors]
-    missing = _missing_keys(recorded, {k: filled[k] for k in sections})
+    missing = [m for m in _missing_keys(recorded, {k: filled[k] for k in sections}) if m not in SAME_WHEN_ABSENT]
     if missing:
         problems.append(f"not recorded: {', '.join(missing)}")
     if not problems and "evaluate" in sections and gripper not in filled["evaluate"].get("protocols", {}):
