@@ -5,7 +5,8 @@ dataset's physics protocol (evaluate-grasps), replay one evaluated grasp and che
 (audit), draw an object's evaluated grasps (show), and read, compare and exchange datasets (report,
 diff, stats, mesh-metrics, acronym-export, acronym-import). The Snakemake workflow builds the dataset itself; the stages its
 rules run, one object per call, are under `graspfactory stage <name>`. Score a grasp generator, or
-its predictions, on a dataset's split with the dataset's own protocol (benchmark). Generate a
+its predictions, on a dataset's split with the dataset's own protocol (benchmark), and train the
+learned baseline generator on a split (train). Generate a
 folder of parametric industrial parts and their manifest, with no download (make-parts).
 
 A gripper is its folder (holding gripper.yaml) or the name of a built-in one (franka_panda,
@@ -248,6 +249,7 @@ def build_parser() -> argparse.ArgumentParser:
     ai.add_argument("--split", help="split table; default: every object in train")
 
     _benchmark_parser(command)
+    _train_parser(command)
     _make_parts_parser(command)
 
     s = command("stage", "the workflow's stages, one object per call (what the Snakemake rules run)")
@@ -362,6 +364,8 @@ def _dispatch(args) -> int:
         return EXIT_OK
     if c == "benchmark":
         return _dispatch_benchmark(args)
+    if c == "train":
+        return _dispatch_train(args)
     if c == "make-parts":
         return _dispatch_make_parts(args)
     raise AssertionError(c)
@@ -482,6 +486,41 @@ def _dispatch_benchmark(args) -> int:
         return EXIT_ERROR
     print(json.dumps({k: o[k] for k in ("objects", "failed", "success_rate", "wilson95", "collision_rate",
                                         "coverage", "emd")}))
+    return EXIT_OK
+
+
+# --- graspfactory train -----------------------------------------------------------------------------
+
+def _train_parser(command) -> None:
+    t = command("train", "train the learned baseline generator (a point-cloud encoder and a conditional flow over "
+                "the grasp) on a dataset's train split, one model per seed, on the CPU; writes the entry point "
+                "graspfactory benchmark --generator takes")
+    t.add_argument("dataset", help="dataset store (*.zarr)")
+    t.add_argument("--gripper", required=True, help=GRIPPER_HELP + "; the dataset's own")
+    t.add_argument("--out", required=True, help="folder: seed<k>/model.pt and loss.png, generator.py, train.json")
+    t.add_argument("--seeds", type=int, nargs="+", default=[0, 1], help="one model per seed (default: 0 1)")
+    t.add_argument("--steps", type=int, help="optimiser steps per model (default: 2000)")
+    t.add_argument("--batch-objects", type=int, help="objects per step (default: 8)")
+    t.add_argument("--points", type=int, help="surface points per object and step (default: 512)")
+    t.add_argument("--grasps", type=int, help="successful grasps per object and step (default: 32)")
+    t.add_argument("--lr", type=float, help="AdamW learning rate (default: 1e-3)")
+    t.add_argument("--checkpoint-every", type=int, help="steps between checkpoints (default: 200)")
+    t.add_argument("--resume", action="store_true", help="go on from each seed's checkpoint to --steps")
+    t.add_argument("--torch-threads", type=int, default=1,
+                   help="PyTorch's CPU threads (default: 1; the weights are the same bytes at one count, not across "
+                   "counts)")
+
+
+def _dispatch_train(args) -> int:
+    from .grippers import load_gripper
+    from .model.train import train
+
+    record = train(args.dataset, load_gripper(_gripper(args.gripper)), args.out, seeds_=args.seeds, resume=args.resume,
+                   threads=args.torch_threads, steps=args.steps, batch_objects=args.batch_objects, points=args.points,
+                   grasps=args.grasps, lr=args.lr, checkpoint_every=args.checkpoint_every)
+    print(json.dumps({"generator": record["generator"],
+                      "runs": [{k: r[k] for k in ("seed", "steps", "seconds", "final_loss", "checkpoint_bytes")}
+                               for r in record["runs"]]}))
     return EXIT_OK
 
 
