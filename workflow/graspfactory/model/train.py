@@ -195,7 +195,7 @@ def train_one(ds, dataset_path: Path, gripper: Gripper, out: Path, seed: int, hp
         loss.backward()
         opt.step()
         step += 1
-        losses.append(float(loss))
+        losses.append(loss.item())
         _progress(step, hp["steps"], losses[-1], t0, start)
         if step % hp["checkpoint_every"] == 0 or step == hp["steps"]:
             _save(ckpt, state_now())
