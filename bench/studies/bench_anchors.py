@@ -43,7 +43,8 @@ on a flat pad all on one point, which says nothing about the pressure.)
 **Tiles on springs** (a tiling written ``3x3s``): each tile is a body of its own on a prismatic
 joint along the normal with a spring (PhysX: an articulation drive, implicit; MuJoCo: the joint's
 stiffness, which MuJoCo integrates explicitly, so each tile's joint gets armature enough for its
-period to span ``--period-steps`` steps), critically damped, no further out than the pad's face: a
+period to span ``--period-steps`` steps; SAPIEN's joints have :data:`SAPIEN_TILE_ARMATURE`),
+critically damped, no further out than the pad's face: a
 Winkler foundation whose spring is the elastomer under the tile, k = E A / h, ``--modulus`` E
 (default 3.6 MPa: Shore A 60 by Gent's relation, E = 0.0981 (56 + 7.66 S) / (0.137505 (254 - 2.54 S))
 MPa, A. N. Gent, Trans. Inst. Rubber Ind. 34, 1958; the pads' hardness is an estimate, Shore A
@@ -77,6 +78,11 @@ CUBE, RADIUS = 0.05, 0.02
 CASES = ("face", "edge", "corner", "cylinder")
 #: kg: a tile on a spring (its elastomer's share is less than a gram: heavier, for PhysX's mass ratios)
 TILE_MASS = 0.01
+#: kg: the armature of a spring tile's joint in SAPIEN. Numerical, measured (2F-85 3 x 3 and Panda
+#: 4 x 4, face and edge, 70 N): from 0.03 to 0.3 the twist levers and slides agree within 0.12 of
+#: uniform; without it PhysX's 10 g tiles let an edge slide at 0.73 mu N, at 1.0 the Panda's face
+#: lever doubles, at MuJoCo's (2 to 10, below) friction never gives
+SAPIEN_TILE_ARMATURE = 0.1
 #: m: how far a tile on a spring may be pushed into the pad
 TRAVEL = 0.002
 #: MuJoCo's collision bits of a pad's boxes: they touch the part, never each other
@@ -164,6 +170,7 @@ def _sapien(gripper, boxes, case, test, load, mu, ramp, params, springs=None) ->
         for j in art.active_joints:
             j.set_drive_properties(springs["k"], springs["c"], 1e6, "force")
             j.set_drive_target(0.0)
+            j.set_armature(np.array([SAPIEN_TILE_ARMATURE], dtype=np.float32))
         for lk in art.links:
             lk.set_disable_gravity(True)
     body = px.PhysxRigidDynamicComponent()
