@@ -26,6 +26,7 @@ def positive(*xs) -> bool:
     return all(x is not None and x > 0 and math.isfinite(x) for x in xs)
 
 
+@pytest.mark.slow  # runs Snakemake's DAG or the tiny workflow's stages: more than a few seconds
 def test_throughput(tmp_path):
     """The smoke results read as a finished run: one job per object stage, one per gripper stage
     and gripper, the evaluated grasps the smoke config asks for, every rule's threads from the
@@ -136,6 +137,7 @@ def test_decompose(tmp_path):
     assert d["per_object"] == 2
 
 
+@pytest.mark.slow  # runs Snakemake's DAG or the tiny workflow's stages: more than a few seconds
 @pytest.mark.workflow
 def test_dag(tmp_path):
     """Dry runs of 2 and 4 copies of the default objects, and the restart at 4 with the first

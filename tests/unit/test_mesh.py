@@ -246,6 +246,7 @@ def test_wide_hole_backs_off_to_coarser_cells_and_never_comes_back_as_a_two_side
     _within_bounds(holed, out, rec, p)
 
 
+@pytest.mark.slow  # the remesh of a whole open sheet: 6 to 38 s on 2 cores
 def test_an_open_sheet_is_rejected_with_object_stage_reason_and_figures(config):
     sheet = trimesh.Trimesh([[0, 0, 0], [0.05, 0, 0], [0.05, 0.05, 0], [0, 0.05, 0]], [[0, 1, 2], [0, 2, 3]],
                             process=False)

@@ -56,6 +56,7 @@ def slurm_dry_run(wd, config: dict) -> str:
     return out
 
 
+@pytest.mark.slow  # a dry run of the default objects' whole DAG: 12 to 21 s on 2 cores
 @pytest.mark.workflow  # a Snakemake dry run of the default objects
 def test_slurm_dry_run_plans_the_whole_dag_in_object_groups(tmp_path):
     out = slurm_dry_run(tmp_path, {})
@@ -84,6 +85,7 @@ class PlannedJob:
         self.resources = Resources({k: int(v) if v.isdigit() else v for k, v in resources.items()})
 
 
+@pytest.mark.slow  # a dry run of the default objects' whole DAG: 12 to 21 s on 2 cores
 @pytest.mark.workflow  # a Snakemake dry run of the default objects
 @pytest.mark.parametrize("mjx, on_gpu", [({}, True), ({"device": "cpu"}, False)], ids=["mjx", "mjx-on-cpu"])
 def test_slurm_puts_evaluate_on_the_gpu_partition_with_mjx_and_everything_else_on_cpus(tmp_path, mjx, on_gpu):
@@ -120,6 +122,7 @@ def test_kubernetes_profile_names_the_gpu_maker_for_evaluate():
     assert "gpu" not in profile.get("default-resources", {})
 
 
+@pytest.mark.slow  # a dry run of the default objects' whole DAG: 12 to 21 s on 2 cores
 @pytest.mark.workflow  # a Snakemake dry run of the default objects
 def test_kubernetes_dry_run_plans_the_whole_dag_through_storage(tmp_path):
     """Pods share no file system: every file goes through the fs storage plugin under its prefix

@@ -32,6 +32,7 @@ from graspfactory.physics.engines.sapien import position_iterations
 # object), and those on its shared run (conftest.tiny_run, minutes) are slow
 pytestmark = pytest.mark.workflow
 
+@pytest.mark.slow  # Snakemake's lint and dry runs: 11 to 24 s on 2 cores
 def test_lint_and_default_dry_run_plans_every_stage(tmp_path):
     p = run(["--lint"], REPO)
     assert "good condition" in p.stdout + p.stderr
@@ -322,6 +323,7 @@ def test_the_mujoco_engine_runs_the_evaluate_stage_deterministically(second_run,
     check_audit_recording(Path(f"{store}.audit-1-trial1.rrd"), store, 1, 1)
 
 
+@pytest.mark.slow  # Snakemake's lint and dry runs: 11 to 24 s on 2 cores
 @pytest.mark.validation
 def test_bad_config_is_refused_with_the_key(tmp_path):
     wd = tiny_workdir(tmp_path / "d")
