@@ -19,6 +19,27 @@ from ..errors import InputError
 from ..grippers import Gripper
 from .metrics import collides
 
+def _free_draw(batches, n: int, rng: np.random.Generator, mesh, gripper: Gripper, collide: dict,
+               in_order: bool = False) -> tuple[np.ndarray, np.ndarray]:
+    """``n`` grasps drawn at random (without replacement; all of them where fewer are kept) among
+    those of ``batches`` (an iterable of (poses, widths), taken one at a time until ``n`` are kept)
+    that :func:`~.metrics.collides` finds free on ``mesh``; ``in_order``: the drawn ones in the
+    order they were kept (the nearest batch first)."""
+    kept_poses, kept_widths, total = [], [], 0
+    for poses, widths in batches:
+        free = ~collides(mesh, gripper, poses, widths, collide)
+        kept_poses.append(poses[free])
+        kept_widths.append(widths[free])
+        total += int(free.sum())
+        if total >= n:
+            break
+    poses, widths = np.concatenate(kept_poses), np.concatenate(kept_widths)
+    pick = rng.choice(len(poses), size=min(int(n), len(poses)), replace=False)
+    if in_order:
+        pick = np.sort(pick)
+    return poses[pick], widths[pick]
+
+
 #: sampler rounds at most before the prior gives what it has (a part with few collision-free
 #: candidates); each round is one run of the sampler at the dataset's ``sample`` settings
 MAX_ROUNDS = 8
@@ -45,18 +66,13 @@ def prior(points: np.ndarray, n: int, seed: int, *, mesh, gripper: Gripper, conf
 
     settings = dataset_settings(config, gripper.name, ("sample", "collide"))
     rng = seeds.rng_for(int(seed), object_id, "benchmark", gripper.name, "prior")
-    kept_poses, kept_widths, total = [], [], 0
-    for _ in range(MAX_ROUNDS):
-        a, _ = sample_grasps({"repaired": mesh}, gripper, settings["sample"], {"repaired": rng})
-        free = ~collides(mesh, gripper, a["object_from_gripper"], a["width"], settings["collide"])
-        kept_poses.append(a["object_from_gripper"][free])
-        kept_widths.append(a["width"][free])
-        total += int(free.sum())
-        if total >= n:
-            break
-    poses, widths = np.concatenate(kept_poses), np.concatenate(kept_widths)
-    pick = rng.choice(len(poses), size=min(int(n), len(poses)), replace=False)
-    return poses[pick], widths[pick]
+
+    def rounds():
+        for _ in range(MAX_ROUNDS):
+            a, _ = sample_grasps({"repaired": mesh}, gripper, settings["sample"], {"repaired": rng})
+            yield a["object_from_gripper"], a["width"]
+
+    return _free_draw(rounds(), n, rng, mesh, gripper, settings["collide"])
 
 
 #: the retrieval's shape descriptor: surface points per object, and the bins of their pairwise
@@ -86,7 +102,7 @@ def shape(mesh, rng: np.random.Generator) -> Shape:
     import trimesh
 
     centre = np.asarray(mesh.center_mass if mesh.is_volume else mesh.centroid, dtype=np.float64)
-    moments, axes = np.linalg.eigh(np.asarray(mesh.moment_inertia, dtype=np.float64))
+    _, axes = np.linalg.eigh(np.asarray(mesh.moment_inertia, dtype=np.float64))
     if np.linalg.det(axes) < 0:
         axes[:, 2] = -axes[:, 2]
     pts = np.asarray(trimesh.sample.sample_surface(mesh, D2_POINTS, seed=rng)[0], dtype=np.float64)
@@ -133,11 +149,10 @@ def _index(dataset, gripper: Gripper, seed: int) -> list[tuple[str, Shape, np.nd
         entries = []
         for oid in dataset.split("train"):
             obj = dataset.object(oid)
-            ok = np.asarray(obj.success & obj.evaluated, bool)
-            if not ok.any():
-                continue
-            rng = seeds.rng_for(int(seed), oid, "benchmark", "retrieval", "shape")
-            entries.append((oid, shape(obj.mesh(), rng), obj.poses[ok], np.asarray(obj.grasps["width"])[ok]))
+            poses, widths = obj.successful_grasps()
+            if len(poses):
+                rng = seeds.rng_for(int(seed), oid, "benchmark", "retrieval", "shape")
+                entries.append((oid, shape(obj.mesh(), rng), poses, widths))
         _INDEX.clear()  # one dataset at a time
         _INDEX[key] = entries
     return _INDEX[key]
@@ -165,17 +180,6 @@ def retrieval(points: np.ndarray, n: int, seed: int, *, mesh, gripper: Gripper, 
         raise InputError("retrieval: the dataset's train split has no object with a successful evaluated grasp")
     query = shape(mesh, seeds.rng_for(settings["seed"], object_id, "benchmark", "retrieval", "shape"))
     order = sorted(range(len(index)), key=lambda i: (shape_distance(query, index[i][1]), index[i][0]))
-    kept_poses, kept_widths, total = [], [], 0
-    for i in order[:NEIGHBOURS]:
-        _, source, poses, widths = index[i]
-        moved = alignment(query, source)[None] @ poses
-        free = ~collides(mesh, gripper, moved, widths, settings["collide"])
-        kept_poses.append(moved[free])
-        kept_widths.append(widths[free])
-        total += int(free.sum())
-        if total >= n:
-            break
-    poses, widths = np.concatenate(kept_poses), np.concatenate(kept_widths)
+    carried = ((alignment(query, index[i][1])[None] @ index[i][2], index[i][3]) for i in order[:NEIGHBOURS])
     rng = seeds.rng_for(int(seed), object_id, "benchmark", gripper.name, "retrieval")
-    pick = np.sort(rng.choice(len(poses), size=min(int(n), len(poses)), replace=False))
-    return poses[pick], widths[pick]
+    return _free_draw(carried, n, rng, mesh, gripper, settings["collide"], in_order=True)

@@ -30,6 +30,7 @@ written to ``<out>/predictions/<seed>/<object_id>.npz`` and scored as a predicti
 from __future__ import annotations
 
 import copy
+import functools
 import importlib
 import importlib.util
 import inspect
@@ -45,7 +46,7 @@ from typing import Any
 import numpy as np
 
 from .. import __version__, seeds
-from ..config import CONFIG_SCHEMA, validate
+from ..config import CONFIG_SCHEMA, load_schema, validate
 from ..errors import ConfigError, InputError
 from ..grippers import Gripper, find_gripper, load_gripper
 from ..physics.labels import FAILURES
@@ -59,10 +60,6 @@ FORMAT = "graspfactory-benchmark/1"
 #: the config sections the benchmark reads: the simulation's (``evaluate``, ``repair``,
 #: ``decompose``, ``seed``), the collision check's and the clustering metric's
 SECTIONS = ("seed", "repair", "decompose", "evaluate", "collide", "cluster")
-#: settings added after datasets were made whose absence means what their default does (the code
-#: reads a missing one as the behaviour from before it existed): a dataset without them is scored
-#: as it was made, not refused
-SAME_WHEN_ABSENT = ("evaluate.pad_tiles", "evaluate.default_pad_tiles")
 #: what a predictions folder's files may end with (the formats ``read_grasp_file`` reads)
 PREDICTION_SUFFIXES = (".npz", ".npy", ".h5", ".hdf5", ".zarr")
 #: what a generator may ask for by naming it as a keyword (or take all with ``**kwargs``)
@@ -84,15 +81,32 @@ def _missing_keys(recorded: dict, filled: dict, prefix: str = "") -> list[str]:
     return out
 
 
+def _absent_means_default(schema: dict, prefix: str = "") -> set[str]:
+    """Dotted paths of the settings the schema marks ``x-absent-means-default``: added after
+    datasets were made, and read, where a config lacks them, as what their default does (the
+    behaviour from before they existed)."""
+    out = set()
+    for k, sub in (schema.get("properties") or {}).items():
+        if sub.get("x-absent-means-default"):
+            out.add(prefix + k)
+        out |= _absent_means_default(sub, f"{prefix}{k}.")
+    return out
+
+
+@functools.lru_cache(maxsize=1)
+def _same_when_absent() -> frozenset:
+    return frozenset(_absent_means_default(load_schema(CONFIG_SCHEMA)))
+
+
 def dataset_settings(config: dict | None, gripper: str, sections: Sequence[str] = SECTIONS) -> dict:
     """The dataset's own settings for ``sections`` of its config, exactly as it recorded them.
 
     Refuses (:class:`~graspfactory.errors.InputError`, naming every one) a setting that today's
     code reads and the dataset does not record (today's schema has a default for it: filling the
-    default in would score with a setting the labels were not made with; but for
-    :data:`SAME_WHEN_ABSENT`, whose absence the code reads as what was done before them), a recorded setting that
-    today's schema no longer knows or allows, and a gripper without a protocol in
-    ``evaluate.protocols``."""
+    default in would score with a setting the labels were not made with; but not one the schema
+    marks ``x-absent-means-default``, whose absence the code reads as what was done before it), a
+    recorded setting that today's schema no longer knows or allows, and a gripper without a
+    protocol in ``evaluate.protocols``."""
     if not config:
         raise InputError("the dataset records no config (attrs graspfactory.config), so the settings its labels "
                          "were made with are unknown: merge it with the workflow (rule merge passes --full-config)")
@@ -103,7 +117,8 @@ def dataset_settings(config: dict | None, gripper: str, sections: Sequence[str] 
         validate(filled, CONFIG_SCHEMA, "the dataset's config")
     except ConfigError as e:
         problems += [x.split(": ", 1)[-1] for x in e.errors]
-    missing = [m for m in _missing_keys(recorded, {k: filled[k] for k in sections}) if m not in SAME_WHEN_ABSENT]
+    same = _same_when_absent()
+    missing = [m for m in _missing_keys(recorded, {k: filled[k] for k in sections}) if m not in same]
     if missing:
         problems.append(f"not recorded: {', '.join(missing)}")
     if not problems and "evaluate" in sections and gripper not in filled["evaluate"].get("protocols", {}):
@@ -299,8 +314,7 @@ def _score_object(ds, object_id: str, *, seeds_: Sequence[int], grasps: int, gri
     import trimesh
 
     obj = ds.object(object_id)
-    ref = obj.success & obj.evaluated
-    reference = (obj.poses[ref], obj.grasps["width"][ref])
+    reference = obj.successful_grasps()
     mesh = obj.mesh()
     mesh_file = write_mesh(out / "meshes" / f"{object_id}.ply", obj.vertices, obj.faces)
     cloud = None
@@ -329,7 +343,7 @@ def _score_object(ds, object_id: str, *, seeds_: Sequence[int], grasps: int, gri
     emds = [r["emd"] for r in per_seed.values() if r["emd"] is not None]
     return {"status": "ok", "split": obj.split, "rows_sha256": str(obj.info.get("rows_sha256", "")),
             "mass_kg": float(obj.info["mass"]), "friction": float(obj.info["friction"]),
-            "reference_grasps": int(ref.sum()), "grasps": n, "successes": k, "success_rate": k / n,
+            "reference_grasps": len(reference[0]), "grasps": n, "successes": k, "success_rate": k / n,
             "wilson95": wilson_interval(k, n), "success_rate_by_seed": {s: r["success_rate"] for s, r in per_seed.items()},
             "collision_rate": c / n, "coverage": _mean(r["coverage"] for r in per_seed.values()),
             "emd": _mean(emds), "emd_seeds": len(emds), "seeds": per_seed}
@@ -352,12 +366,14 @@ def summarise(objects: dict[str, dict], seeds_: Sequence[int]) -> dict:
 
 
 def _dataset_identity(ds, path: Path) -> dict:
+    from ..dataset.load import manifest_of
+
     meta = ds.meta
     ident = {"path": str(path), "gripper": ds.gripper, "code_version": meta.get("code_version"),
              "objects_sha256": (meta.get("inputs") or {}).get("objects_sha256")}
-    manifest = path.with_name(path.name.removesuffix(".zarr") + ".manifest.json")
-    if manifest.is_file():
-        m = json.loads(manifest.read_text())
+    found = manifest_of(path)
+    if found:
+        manifest, m = found
         ident.update({"manifest": str(manifest), "store_sha256": m.get("store_sha256"),
                       "config_sha256": m.get("config_sha256")})
     return ident

@@ -13,6 +13,7 @@ xarray opens the same store: ``xarray.open_zarr(path, group="grasps")`` (dims gr
 
 from __future__ import annotations
 
+import json
 import os
 from collections.abc import Iterator
 from dataclasses import dataclass, field
@@ -25,6 +26,14 @@ from ..store import NAMESPACE, open_read
 from .layout import ADDED_LATER, FAILURE_VALUES, RAGGED, SPLITS
 
 _BLOCK_ROWS = 1 << 18  # rows per read in a pass (a few shards of the pose array)
+
+
+def manifest_of(store: str | os.PathLike) -> tuple[Path, dict] | None:
+    """The manifest the workflow's merge writes beside a dataset store (``<gripper>.manifest.json``
+    beside ``<gripper>.zarr``) and its content; None where there is none."""
+    store = Path(store)
+    path = store.with_name(store.name.removesuffix(".zarr") + ".manifest.json")
+    return (path, json.loads(path.read_text())) if path.is_file() else None
 
 
 @dataclass
@@ -62,6 +71,11 @@ class ObjectData:
         """The fraction of each grasp's trials that succeeded (NaN where not evaluated); the
         label ``success`` is this at or above the config's threshold."""
         return self.grasps["success_probability"]
+
+    def successful_grasps(self) -> tuple[np.ndarray, np.ndarray]:
+        """The successful evaluated grasps: (poses (k, 4, 4) ``object_from_gripper``, widths (k,) m)."""
+        ok = np.asarray(self.success & self.evaluated, bool)
+        return self.poses[ok], np.asarray(self.grasps["width"])[ok]
 
     def failure_names(self) -> np.ndarray:
         return np.array([FAILURE_VALUES[int(c)] for c in self.grasps["failure"]], dtype=object)

@@ -56,13 +56,12 @@ generate = generator_for(Path(__file__).resolve().parent)
 def dataset_identity(path: Path) -> dict:
     """The dataset's path and sha256: its manifest's ``store_sha256`` where the workflow wrote one
     beside it, else the store's own digest."""
+    from ..dataset.load import manifest_of
     from ..store import store_digest
 
-    manifest = path.with_name(path.name.removesuffix(".zarr") + ".manifest.json")
-    if manifest.is_file():
-        sha = json.loads(manifest.read_text()).get("store_sha256")
-        if sha:
-            return {"path": str(path), "sha256": sha, "from": manifest.name}
+    found = manifest_of(path)
+    if found and found[1].get("store_sha256"):
+        return {"path": str(path), "sha256": found[1]["store_sha256"], "from": found[0].name}
     return {"path": str(path), "sha256": store_digest(path), "from": "store"}
 
 
@@ -71,11 +70,10 @@ def _objects(ds, gripper: Gripper) -> list[dict]:
     out = []
     for oid in ds.split("train"):
         obj = ds.object(oid)
-        ok = np.asarray(obj.success & obj.evaluated, bool)
-        if ok.any():
+        poses, widths = obj.successful_grasps()
+        if len(poses):
             out.append({"object_id": oid, "vertices": np.asarray(obj.vertices, np.float64),
-                        "faces": np.asarray(obj.faces), "poses": obj.poses[ok],
-                        "widths": np.asarray(obj.grasps["width"])[ok]})
+                        "faces": np.asarray(obj.faces), "poses": poses, "widths": widths})
     if not out:
         raise InputError("train: the dataset's train split has no object with a successful evaluated grasp")
     return out

@@ -141,16 +141,17 @@ def start_positions(gripper: Gripper, width: float) -> dict:
     return q
 
 
-def link_boxes(gripper: Gripper) -> dict:
+def link_boxes(gripper: Gripper, tiles: tuple[int, int] = (1, 1)) -> dict:
     """Each link's collision boxes (link name -> tuple of :class:`Box`), in its frame: the palm's
     (``palm`` in the spec); the boxes that move with a pad, on the pad's link, whose origin is the
-    pad's inner face centre (:meth:`~...grippers.Gripper.pad_link_boxes`); each real crank's, at
-    q = 0 (:meth:`~...grippers.Gripper.linkage`)."""
+    pad's inner face centre (:meth:`~...grippers.Gripper.pad_link_boxes`: the pad box first,
+    :func:`tiled` into ``tiles``); each real crank's, at q = 0 (:meth:`~...grippers.Gripper.linkage`)."""
     pad = "finger" if gripper.spec["kinematics"]["type"] == "prismatic" else "pad"
     boxes = {"palm": tuple(Box(np.asarray(b["center"], dtype=np.float64), np.asarray(b["size"]) / 2)
                            for b in gripper.spec["palm"])}
     for side, sign in (("left", -1.0), ("right", 1.0)):
-        boxes[f"{side}_{pad}"] = tuple(Box(c, h) for c, h in gripper.pad_link_boxes(sign))
+        (pc, ph), *rest = gripper.pad_link_boxes(sign)
+        boxes[f"{side}_{pad}"] = tiled(Box(pc, ph), tiles) + tuple(Box(c, h) for c, h in rest)
         for name, _, bx in gripper.linkage(sign):
             boxes[f"{side}_{name}"] = tuple(Box(c, h, R) for c, h, R in bx)
     return boxes
@@ -207,11 +208,7 @@ def hand_model(gripper: Gripper, width: float, params: dict) -> HandModel:
         jt = "prismatic" if name in ("x", "y", "z") else "revolute"
         links.append(Link(f"v_{name}", parent, VIRTUAL_MASS, LINK_INERTIA, Joint(jt, np.eye(4), AXES[name])))
         parent = f"v_{name}"
-    boxes = link_boxes(gripper)
-    tiles = pad_tiles(params, gripper)
-    for side in ("left", "right"):  # the pad box is each pad link's first (Gripper.pad_link_boxes)
-        name = f"{side}_finger" if kin["type"] == "prismatic" else f"{side}_pad"
-        boxes[name] = tiled(boxes[name][0], tiles) + boxes[name][1:]
+    boxes = link_boxes(gripper, pad_tiles(params, gripper))
     links.append(Link("palm", parent, float(gripper.spec["mass"]), LINK_INERTIA,
                       Joint("fixed", world_from_gripper_start(gripper, width)), boxes["palm"]))
     arm = float(params["finger_armature"])

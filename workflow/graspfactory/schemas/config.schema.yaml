@@ -1080,6 +1080,7 @@ properties:
         maxItems: 2
         additionalProperties: {type: array, items: {type: integer, minimum: 1}, minItems: 2, maxItems: 2}
         default: {franka_panda: [1, 1], robotiq_2f85: [1, 1]}
+        x-absent-means-default: true  # a config from before it was added made its labels as its default does
         x-unit: "- (tiles across the pad's width, along its length)"
         x-source: >
           [1, 1] is the pad as one box, as every label so far was made. Measured in SAPIEN and MuJoCo
@@ -1100,6 +1101,7 @@ properties:
         minItems: 2
         maxItems: 2
         default: [1, 1]
+        x-absent-means-default: true
         x-unit: "- (tiles)"
         x-source: "the pad as one box (see pad_tiles)"
         description: For grippers not named in pad_tiles.
