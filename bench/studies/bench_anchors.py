@@ -44,7 +44,8 @@ on a flat pad all on one point, which says nothing about the pressure.)
 joint along the normal with a spring (PhysX: an articulation drive, implicit; MuJoCo: the joint's
 stiffness, which MuJoCo integrates explicitly, so each tile's joint gets armature enough for its
 period to span ``--period-steps`` steps; SAPIEN's joints have :data:`SAPIEN_TILE_ARMATURE`),
-critically damped, no further out than the pad's face: a
+damped critically for MuJoCo's armature (the same damping in SAPIEN, whose lighter joints are
+then overdamped: the bench's figures are statics), no further out than the pad's face: a
 Winkler foundation whose spring is the elastomer under the tile, k = E A / h, ``--modulus`` E
 (default 3.6 MPa: Shore A 60 by Gent's relation, E = 0.0981 (56 + 7.66 S) / (0.137505 (254 - 2.54 S))
 MPa, A. N. Gent, Trans. Inst. Rubber Ind. 34, 1958; the pads' hardness is an estimate, Shore A
@@ -272,8 +273,8 @@ def _corner(gripper) -> float:
 
 def _springs(gripper, tiles, args, params) -> dict:
     """Each tile's spring along the normal: a layer of modulus ``--modulus`` and thickness
-    ``--layer`` under the tile's share of the pad (k = E A / h, a Winkler foundation), critically
-    damped; MuJoCo integrates a joint's stiffness explicitly, so each tile's joint gets the
+    ``--layer`` under the tile's share of the pad (k = E A / h, a Winkler foundation), damped
+    critically for MuJoCo's armature (SAPIEN uses the same damping); MuJoCo integrates a joint's stiffness explicitly, so each tile's joint gets the
     armature that keeps its period ``--period-steps`` time steps long."""
     pad = gripper.spec["pad"]
     area = pad["width"] * pad["length"] / (tiles[0] * tiles[1])
