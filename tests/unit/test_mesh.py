@@ -246,12 +246,13 @@ def test_wide_hole_backs_off_to_coarser_cells_and_never_comes_back_as_a_two_side
     _within_bounds(holed, out, rec, p)
 
 
-@pytest.mark.slow  # the remesh of a whole open sheet: 6 to 38 s on 2 cores
 def test_an_open_sheet_is_rejected_with_object_stage_reason_and_figures(config):
+    """At the tiny workflow's 4,000 remesh leaves (a tenth of the default's: 0.6 CPU-s against 5.4,
+    the same reason at every resolution tried)."""
     sheet = trimesh.Trimesh([[0, 0, 0], [0.05, 0, 0], [0.05, 0.05, 0], [0, 0.05, 0]], [[0, 1, 2], [0, 2, 3]],
                             process=False)
     with pytest.raises(Rejection) as e:
-        repair(sheet, config["repair"], "sheet", 3, np.random.default_rng(0))
+        repair(sheet, dict(config["repair"], max_resolution=4000), "sheet", 3, np.random.default_rng(0))
     assert e.value.object_id == "sheet" and e.value.stage == "repair"
     assert "two-sided shell" in e.value.reason
     tried = e.value.record["steps_tried"]
