@@ -1,12 +1,21 @@
-"""The GraspFactory paper's own failure modes, on our default objects: do we label them lower?
+"""The GraspFactory paper's own failure modes, on parts of their own: do we label them lower?
 
-    python bench/studies/bench_failure_modes.py [--results /tmp/dr/results] [--per-class 30] [--threads 1]
-                                                [--objects axle,kingpin_bolt,base] [--grippers G ...]
-                                                [--check 3] [--name failure_modes]
+    python bench/studies/bench_failure_modes.py [--parts hex_axle,kingpin_bolt,base] [--per-class 30]
+                                                [--threads 1] [--grippers G ...] [--work DIR]
+                                                [--name failure_modes]
 
-``--results`` is a finished run's ``results/`` folder (README command 1: ``objects/<object>/``
-with ``repair.zarr`` and ``convex.zarr``, ``grasps/<gripper>/<object>/`` with
-``collision_free.zarr`` and ``eval.zarr``); nothing is written there.
+The bench makes its own parts (:data:`PARTS`, from ``graspfactory.parts.families``), writes them
+as STL with a manifest under ``--work`` (default bench/out/failure_modes/), and runs each through
+the pipeline's stage functions at config.yaml's settings (import, repair, decimate, decompose,
+sample, collide, cluster: ``_common.prepare_object``, as the workflow's rules call them), so that
+it needs no finished run and the default objects can change without changing it:
+
+- ``hex_axle``: an axle with a hexagonal head, as the paper's figure of its Axle shows one (ours,
+  ``axle``, has none): ISO 4017 M16's head (24 mm across flats, 10 mm high) on the default axle's
+  15 mm body, 64 mm long;
+- ``kingpin_bolt``: the caster's M12 kingpin bolt (19 mm head, 55 mm shank), the paper's Kingpin
+  Bolt;
+- ``base``: the caster's 80 mm swivel base, the paper's Base.
 
 The paper (its Section "Results", simulation experiments, beside its Table of simulation success
 rates) names two failure modes of its Isaac Sim evaluation: "*Axle* and *Kingpin Bolt* have
@@ -18,7 +27,7 @@ figure). Each gives two classes of grasps, a failure class and a control class o
 
 - **hex head: across corners vs across flats.** The head is found in the repaired mesh, not
   assumed: six planar side faces (normals perpendicular to the part's z axis, as
-  ``data/objects/make_default_objects.py`` builds every hex) at one distance d from the axis, their
+  ``graspfactory.parts.csg.hex_prism`` builds every hex) at one distance d from the axis, their
   normals 60 degrees apart, and no other side face at that distance (which rules out a many-sided
   cylinder); across flats = 2 d, the flats' normal angles and the head's z range come from those
   faces. A grasp is on the head when both contact points lie in its z range and on its side
@@ -36,7 +45,7 @@ figure). Each gives two classes of grasps, a failure class and a control class o
   within the pads' footprint (the corner edges, not where the closing line itself crosses the
   faces beside them), the contacts the two outermost points, the gripper put back at
   ``tcp_z(width)`` behind their midpoint; the twin is kept only when our ``collide`` stage (the
-  run's clearance) finds it collision-free and it passes the across-corners test above. Each twin runs the very trials
+  config's clearance) finds it collision-free and it passes the across-corners test above. Each twin runs the very trials
   of its across-flats source (seeded by the source's ``collision_free`` index), so the pair
   differs in the 30-degree turn alone; the Wilcoxon signed-rank test on the pairs is reported
   beside the Mann-Whitney U.
@@ -49,41 +58,38 @@ figure). Each gives two classes of grasps, a failure class and a control class o
   contact normals within ``FACE_TOL_DEG`` (10) of the closing axis. Both grippers' pads are flat
   boxes (``data/grippers/*/gripper.yaml``), so every grasp is a flat-finger grasp.
 
-Our axle (``make_default_objects.py``: a 15 mm bar with 12 mm journals, 48-sided) has no hexagonal
-head; the detector says so and the axle's rows are empty (the paper's axle has one). The hex nuts
-(``kingpin_nut``, ``axle_nut``) are whole hexagonal prisms and can be added with ``--objects``.
-
-Per object, gripper and class, up to ``--per-class`` grasps are drawn (seeded:
-``seeds.rng_for(seed, object, "evaluate", gripper, "failure_modes")``, classes in a fixed order)
-from the class's pool in ``collision_free.zarr`` and simulated with ``evaluate_robust`` at the
-run's own ``evaluate`` settings (read from its ``eval.zarr``; K trials, trial 0 nominal), each
-grasp's trials seeded by its ``collision_free`` index as the workflow does. Reported: the pool
-and the grasps simulated, mean p, the robust success rate (p >= threshold), the nominal trial's
-success rate, the failed trials by reason, the share of the trials that started clear of the part
-(not ``initial_collision``: the pose error put no finger into it) that held, the nominal trial's median in-hand turn from closed to
-the end (``slip_rotation``, degrees; in the JSON also its median spin while closing,
-``motion_closing_angular``, which sums every wobble and is no net angle), on the hex heads the closing
-axis's offset from the nearest flat normal at the start and after closing and settling (the
-nominal trial again, with its states: did the head turn onto its flats in the pads, or stay on its
-corners), and between the two classes the AUROC of p (the probability that a
+Per part, gripper and class, up to ``--per-class`` grasps are drawn (seeded:
+``seeds.rng_for(seed, part, "evaluate", gripper, "failure_modes")``, classes in a fixed order)
+from the class's pool in the part's ``collision_free.zarr`` and simulated with
+``evaluate_robust`` at config.yaml's ``evaluate`` settings (K trials, trial 0 nominal), each
+grasp's trials seeded by its ``collision_free`` index as the workflow seeds them. Reported: the
+pool and the grasps simulated, mean p, the robust success rate (p >= threshold), the nominal
+trial's success rate, the failed trials by reason and by the phase they failed in (the cause: a
+head that slips while the hand turns the part fails in a perturbation phase, one that is never
+held while closing), the share of the trials that started clear of the part (not
+``initial_collision``: the pose error put no finger into it) that held, the nominal trial's median
+in-hand turn from closed to the end (``slip_rotation``, degrees; in the JSON also its median spin
+while closing, ``motion_closing_angular``, which sums every wobble and is no net angle), on the
+hex heads the closing axis's offset from the nearest flat normal at the start and after closing
+and settling (the nominal trial again, with its states: did the head turn onto its flats in the
+pads, or stay on its corners), and between the two classes the AUROC of p (the probability that a
 control-class grasp has a higher p than a failure-class grasp, ties half; 0.5 = no difference,
-above 0.5 = the paper's failure mode reproduced) with the one-sided Mann-Whitney U p-value (failure
-class lower). Also the same figures, by class, for the grasps the run itself evaluated (its
-``eval.zarr``, no simulation), and a reproduction check: the first three (``--check``) of those
-re-simulated here must give the run's p.
+above 0.5 = the paper's failure mode reproduced) with the one-sided Mann-Whitney U p-value
+(failure class lower).
 
 Writes bench/results/NAME.json.
 
-``--smoke`` (seconds, what the tests run): ``_common.smoke_results()`` as ``--results``, its one
-object (``SMOKE_OBJECT``, a hex nut: the hex-head classes, twins and head turn; the base's
-classes are not exercised), the 2F-85 alone, one grasp per class and one in the reproduction
-check, in this process (``SMOKE``; explicit options still win).
+``--smoke`` (seconds, what the tests run): the kingpin bolt alone at the benches' smoke settings
+(``_common.SMOKE_OVERRIDES``, its sampling at 200 points so that its head has flats to grasp), the
+2F-85 alone, one grasp per class, in this process (``SMOKE``; explicit options still win).
 """
 
 from __future__ import annotations
 
 import argparse
-import subprocess
+import dataclasses
+import json
+import shutil
 import sys
 import time
 from collections import Counter
@@ -95,16 +101,19 @@ from scipy.spatial.transform import Rotation
 from scipy.stats import mannwhitneyu, wilcoxon
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
-from _common import SMOKE_OBJECT, parse, smoke_results, table, write_json  # noqa: E402
+from _common import OUT, parse, prepare_object, repo_config, smoke_overrides, table, write_json  # noqa: E402
 
 from graspfactory import seeds  # noqa: E402
+from graspfactory.config import load_config  # noqa: E402
 from graspfactory.grasps.collide import collide  # noqa: E402
 from graspfactory.grippers import load_gripper  # noqa: E402
-from graspfactory.physics.labels import FAILURES  # noqa: E402
+from graspfactory.parts.csg import stl_bytes  # noqa: E402
+from graspfactory.parts.families import FAMILIES, Base, Bolt  # noqa: E402
+from graspfactory.physics.protocol import phase_names  # noqa: E402
 from graspfactory.physics.robust import settings, trials_for  # noqa: E402
-from graspfactory.physics.stages import evaluate_grasps, evaluate_robust, object_model  # noqa: E402
+from graspfactory.physics.stages import evaluate_grasps, evaluate_robust, object_model, protocol_for  # noqa: E402
 from graspfactory.stage import read_mesh  # noqa: E402
-from graspfactory.store import read_arrays, read_meta  # noqa: E402
+from graspfactory.store import file_sha256, read_arrays  # noqa: E402
 
 REPO = Path(__file__).resolve().parents[2]
 GRIPPERS = ("franka_panda", "robotiq_2f85")
@@ -117,8 +126,18 @@ BASE_CENTRE_R = 0.011  # base: the boss's radius (graspfactory.parts.families.Ba
 BASE_AWAY_R = 0.024    # base: the raceway's inner radius
 #: per kind of object: (failure class, control class)
 CLASSES = {"hex": ("across_corners", "across_flats"), "base": ("near_centre", "elsewhere")}
-#: what --smoke changes (explicit options still win); --results defaults to smoke_results()
-SMOKE = {"objects": SMOKE_OBJECT, "per_class": 1, "threads": 1, "grippers": ["robotiq_2f85"], "check": 1}
+#: the bench's own parts: (family, its dimensions in mm), built by ``graspfactory.parts.families``
+PARTS = {
+    # an axle with the paper's hexagonal head: ISO 4017 M16's (24 mm across flats, 10 mm high) on
+    # the default axle's 15 mm body, 64 mm long
+    "hex_axle": ("bolt", Bolt(across_flats=24.0, head_h=10.0, shank_r=7.5, shank_len=64.0)),
+    "kingpin_bolt": ("bolt", Bolt()),  # the caster's M12 kingpin bolt: 19 mm head, 55 mm shank
+    "base": ("base", Base()),  # the caster's 80 mm swivel base
+}
+#: what --smoke changes (explicit options still win)
+SMOKE = {"parts": "kingpin_bolt", "per_class": 1, "threads": 1, "grippers": ["robotiq_2f85"]}
+#: --smoke's sampling: enough points that the bolt's head has across-flats grasps
+SMOKE_POINTS = 200
 
 
 def hex_head(mesh) -> dict | None:
@@ -239,36 +258,22 @@ def head_turn(obj, gripper, poses, widths, params, head) -> dict:
     return {"start_deg": start, "settled_deg": settled}
 
 
-def summary(labels, threshold: float) -> dict:
+def summary(labels, threshold: float, phases: list[str]) -> dict:
     p = np.array([lb.probability for lb in labels])
     fails = Counter(o.failure for lb in labels for o in lb.outcomes if not o.success)
+    # the cause: each failed trial's reason and the phase it failed in
+    causes = Counter(f"{o.failure} in {phases[o.failure_phase] if 0 <= o.failure_phase < len(phases) else 'start'}"
+                     for lb in labels for o in lb.outcomes if not o.success)
     turn = [o.slip_rotation for lb in labels for o in lb.outcomes[:1] if np.isfinite(o.slip_rotation)]
     spin = [lb.outcomes[0].motion_closing_angular for lb in labels]
     started = [o.success for lb in labels for o in lb.outcomes if o.failure != "initial_collision"]
     return {"grasps": len(labels), "mean_p": float(p.mean()) if len(p) else float("nan"),
             "robust_rate": float(np.mean(p >= threshold)) if len(p) else float("nan"),
             "nominal_rate": float(np.mean([lb.outcomes[0].success for lb in labels])) if len(p) else float("nan"),
-            "failed_trials": dict(sorted(fails.items())),
+            "failed_trials": dict(sorted(fails.items())), "failed_trials_by_phase": dict(sorted(causes.items())),
             "median_turn_deg": float(np.degrees(np.median(turn))) if turn else float("nan"),
             "median_closing_spin_deg": float(np.degrees(np.median(spin))) if spin else float("nan"),
             "held_of_started": float(np.mean(started)) if started else float("nan"),
-            "p": p.tolist()}
-
-
-def eval_summary(ev: dict, sel: np.ndarray, threshold: float) -> dict:
-    p = ev["success_probability"][sel]
-    tf = ev["trial_failure"][sel][~ev["trial_success"][sel]]
-    fails = Counter(FAILURES[int(f)] for f in tf)
-    ts, tfa = ev["trial_success"][sel], ev["trial_failure"][sel]
-    started = ts[tfa != FAILURES.index("initial_collision")]
-    return {"grasps": int(sel.sum()), "mean_p": float(p.mean()) if len(p) else float("nan"),
-            "robust_rate": float(np.mean(p >= threshold)) if len(p) else float("nan"),
-            "nominal_rate": float(np.mean(ev["nominal_success"][sel])) if len(p) else float("nan"),
-            "failed_trials": dict(sorted(fails.items())),
-            "median_turn_deg": float(np.degrees(np.nanmedian(ev["slip_rotation"][sel]))) if len(p) else float("nan"),
-            "median_closing_spin_deg": float(np.degrees(np.median(ev["motion_closing_angular"][sel])))
-            if len(p) else float("nan"),
-            "held_of_started": float(started.mean()) if started.size else float("nan"),
             "p": p.tolist()}
 
 
@@ -293,63 +298,85 @@ def fmt_fail(d: dict) -> str:
     return ", ".join(f"{k} {v}" for k, v in d.items()) or "-"
 
 
+def make_parts(work: Path, names: list[str], cfg: dict) -> tuple[Path, dict]:
+    """The parts ``names`` (:data:`PARTS`) as STL files (mm) with their manifest, under ``work``,
+    then each through the pipeline's stages to ``collision_free.zarr`` at ``cfg`` (into
+    ``work/results``, kept where it is there: the stores name what they were made from). Returns
+    the results folder and each stage's seconds per part."""
+    parts = work / "parts"
+    parts.mkdir(parents=True, exist_ok=True)
+    rows = ["object_id\tpath\tsha256\tunits\tsource\tlicense"]
+    for name in names:
+        family, dims = PARTS[name]
+        data, _ = stl_bytes(FAMILIES[family].build(dims))
+        f = parts / f"{name}.stl"
+        if not f.exists() or f.read_bytes() != data:
+            f.write_bytes(data)
+        rows.append(f"{name}\t{f}\t{file_sha256(f)}\tmm\tgraspfactory\tCC0-1.0")
+    manifest = parts / "manifest.tsv"
+    manifest.write_text("\n".join(rows) + "\n")
+    res = work / "results"
+    key = work / "results.key"  # what the stores were made from: a change rebuilds them all
+    made = json.dumps({"config": cfg, "manifest": manifest.read_text()}, sort_keys=True, default=str)
+    if not key.exists() or key.read_text() != made:
+        shutil.rmtree(res, ignore_errors=True)
+    times = {name: prepare_object(manifest, name, res, cfg, reuse=True) for name in names}
+    key.write_text(made)
+    return res, times
+
+
 def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--results", default=None, help="a finished run's results/ folder (default: /tmp/dr/results; "
-                                                    "with --smoke, _common.smoke_results())")
-    ap.add_argument("--per-class", type=int, default=30, help="grasps per object, gripper and class")
+    ap.add_argument("--parts", default=",".join(PARTS), help="the bench's parts (of %s)" % ", ".join(PARTS))
+    ap.add_argument("--per-class", type=int, default=30, help="grasps per part, gripper and class")
     ap.add_argument("--threads", type=int, default=1)
-    ap.add_argument("--objects", default="axle,kingpin_bolt,base")
     ap.add_argument("--grippers", nargs="+", default=list(GRIPPERS))
-    ap.add_argument("--check", type=int, default=3, help="the run's evaluated grasps re-simulated (reproduction)")
+    ap.add_argument("--work", default=None, help="the parts and their stores (default bench/out/failure_modes, "
+                                                 "with --smoke bench/out/smoke/failure_modes)")
     ap.add_argument("--name", default="failure_modes", help="name of the JSON (bench/results/NAME.json)")
     if "--smoke" in (sys.argv[1:] if argv is None else argv):
         ap.set_defaults(**SMOKE)
     args = parse(ap, argv, __file__)
-    res = Path(args.results) if args.results else (smoke_results() if args.smoke else Path("/tmp/dr/results"))
+    names = args.parts.split(",")
+    unknown = sorted(set(names) - set(PARTS))
+    if unknown:
+        ap.error(f"--parts: no such part {', '.join(unknown)} (the bench's: {', '.join(PARTS)})")
+    raw = repo_config()
+    if args.smoke:
+        raw = smoke_overrides(raw)
+        raw["sample"] = dict(raw.get("sample", {}), points=SMOKE_POINTS)
+    cfg = load_config(None, overrides=dict(raw, grippers=list(args.grippers)))
+    work = Path(args.work) if args.work else OUT / ("smoke/failure_modes" if args.smoke else "failure_modes")
     t_start = time.perf_counter()
-    rows, eval_rows, tests, heads, checks = [], [], [], {}, []
-    for oid in args.objects.split(","):
+    res, stage_s = make_parts(work, names, cfg)
+    params, seed = cfg["evaluate"], int(cfg["seed"])
+    thr = float(settings(params)["threshold"])
+    clearance = float(cfg["collide"]["clearance"])
+    rows, tests, heads = [], [], {}
+    for oid in names:
         mesh = read_mesh(res / "objects" / oid / "repair.zarr")
-        kind = "base" if oid == "base" else "hex"
+        kind = "base" if PARTS[oid][0] == "base" else "hex"
         head = hex_head(mesh) if kind == "hex" else None
         heads[oid] = head
         if kind == "hex" and head is None:
             print(f"{oid}: no hexagonal prism about z in the mesh; no classes")
         for g in args.grippers:
             d = res / "grasps" / g / oid
-            meta = read_meta(d / "eval.zarr")
-            params, seed = meta["params"], int(meta["seed"])
-            thr = float(settings(params)["threshold"])
-            clearance = float(read_meta(d / "collision_free.zarr")["params"]["clearance"])
             cf = read_arrays(d / "collision_free.zarr",
                              ["object_from_gripper", "width", "contact_points", "contact_normals"])
-            ev = read_arrays(d / "eval.zarr")
-            gripper = load_gripper(REPO / "data" / "grippers" / g)
+            gripper = load_gripper(Path(cfg["gripper_dir"]) / g)
+            phases = phase_names(protocol_for(params, gripper)["phases"])
             obj = object_model(str(res / "objects" / oid / "convex.zarr"), str(res / "objects" / oid / "repair.zarr"),
                                params)
             cls = classify_hex(cf, head) if kind == "hex" else classify_base(cf, obj.com)
             bad_name, good_name = CLASSES[kind]
-            # the run's own evaluated grasps, by class
-            ecls = cls[ev["grasp_index"]]
-            es = {c: eval_summary(ev, ecls == c, thr) for c in (bad_name, good_name)}
-            for c in (bad_name, good_name):
-                eval_rows.append({"object": oid, "gripper": g, "class": c, **es[c]})
-            eval_rows[-1]["compare"] = compare(es[bad_name]["p"], es[good_name]["p"])
-            # reproduction check: the run's first three (--check) evaluated grasps, re-simulated
-            idx = ev["grasp_index"][:args.check]
-            again = evaluate_robust(obj, gripper, cf["object_from_gripper"][idx], cf["width"][idx], params,
-                                    trials_for(params, seed, oid, g, idx), args.threads)
-            checks.append({"object": oid, "gripper": g, "run_p": ev["success_probability"][:args.check].tolist(),
-                           "here_p": [lb.probability for lb in again]})
-            # the classes, simulated
             rng = seeds.rng_for(seed, oid, "evaluate", g, "failure_modes")
             good_pool = np.nonzero(cls == good_name)[0]
             chosen = np.sort(rng.choice(good_pool, min(args.per_class, len(good_pool)), replace=False))
             t = time.perf_counter()
             good = evaluate_robust(obj, gripper, cf["object_from_gripper"][chosen], cf["width"][chosen], params,
                                    trials_for(params, seed, oid, g, chosen), args.threads)
-            sg = summary(good, thr)
+            sg = summary(good, thr, phases)
             extra = {}
             if kind == "hex":
                 bad_pool_n = int(np.sum(cls == bad_name))
@@ -365,7 +392,7 @@ def main(argv: list[str] | None = None) -> int:
                 extra = {"sampled_pool": bad_pool_n, "twins_made": int(len(chosen)),
                          "twins_collision_free": int(free.sum()), "twins_kept": int(keep.sum()),
                          "twin_width_mm": [float(w[keep].min() * 1e3), float(w[keep].max() * 1e3)] if keep.any() else []}
-                sb = summary(bad, thr)
+                sb = summary(bad, thr, phases)
                 for summ, (P, W) in ((sb, (T[keep], w[keep])),
                                      (sg, (cf["object_from_gripper"][chosen], cf["width"][chosen]))):
                     turn = head_turn(obj, gripper, P, W, params, head)
@@ -379,7 +406,7 @@ def main(argv: list[str] | None = None) -> int:
                 bchosen = np.sort(rng.choice(bad_pool, min(args.per_class, len(bad_pool)), replace=False))
                 bad = evaluate_robust(obj, gripper, cf["object_from_gripper"][bchosen], cf["width"][bchosen], params,
                                       trials_for(params, seed, oid, g, bchosen), args.threads)
-                sb, paired, pool_bad = summary(bad, thr), None, str(len(bad_pool))
+                sb, paired, pool_bad = summary(bad, thr, phases), None, str(len(bad_pool))
             sim_s = time.perf_counter() - t
             rows.append({"object": oid, "gripper": g, "class": bad_name, "pool": pool_bad, **sb})
             rows.append({"object": oid, "gripper": g, "class": good_name, "pool": str(len(good_pool)), **sg})
@@ -389,8 +416,8 @@ def main(argv: list[str] | None = None) -> int:
             print(f"{oid} {g}: {sb['grasps']} {bad_name}, {sg['grasps']} {good_name}, {sim_s:.0f} s", flush=True)
     cols = ["object", "gripper", "class", "pool", "grasps", "mean_p", "robust_rate", "nominal_rate",
             "held_of_started", "median_turn_deg", "failed"]
-    show = lambda rs: [{**r, "failed": fmt_fail(r["failed_trials"])} for r in rs]  # noqa: E731
-    print("\nsimulated here (per class; failed = failed trials by reason)")
+    show = lambda rs: [{**r, "failed": fmt_fail(r["failed_trials_by_phase"])} for r in rs]  # noqa: E731
+    print("\nper class (failed = failed trials by reason and the phase they failed in)")
     print(table(show(rows), cols))
     hex_rows = [r for r in rows if "flat_offset_start_deg" in r]
     if hex_rows:
@@ -401,23 +428,17 @@ def main(argv: list[str] | None = None) -> int:
     tcols = ["object", "gripper", "failure_class", "auroc", "mwu_p_less", "pairs", "pairs_twin_lower",
              "pairs_twin_higher", "wilcoxon_p_less"]
     print(table(tests, tcols))
-    print("\nthe run's own eval.zarr grasps by class (no simulation)")
-    print(table(show(eval_rows), [c for c in cols if c != "pool"]))
-    print("\nreproduction check (run's p vs here)")
-    print(table(checks, ["object", "gripper", "run_p", "here_p"]))
     print("\nhex heads found:", {k: (None if v is None else {"across_flats_mm": round(v["across_flats_m"] * 1e3, 2),
-                                                               "flat_angle_deg": v["flat_angle_deg"],
-                                                               "z_mm": [round(z * 1e3, 2) for z in v["z_range_m"]]})
-                                 for k, v in heads.items()})
-    git = lambda *a: subprocess.run(["git", *a], cwd=REPO, capture_output=True, text=True).stdout.strip()  # noqa: E731
-    payload = {"results": str(res.resolve()), "per_class": args.per_class,
+                                                                "flat_angle_deg": v["flat_angle_deg"],
+                                                                "z_mm": [round(z * 1e3, 2) for z in v["z_range_m"]]})
+                                  for k, v in heads.items()})
+    payload = {"parts": {n: {"family": PARTS[n][0], "dims": dataclasses.asdict(PARTS[n][1])} for n in names},
+               "per_class": args.per_class, "stage_seconds": stage_s,
+               "settings": {"sample": cfg["sample"], "evaluate": params},
                "definitions": {"AXIS_TOL_DEG": AXIS_TOL_DEG, "ANGLE_TOL_DEG": ANGLE_TOL_DEG,
                                "FACE_TOL_DEG": FACE_TOL_DEG, "SIDE_TOL_m": SIDE_TOL, "Z_TOL_m": Z_TOL,
                                "BASE_CENTRE_R_m": BASE_CENTRE_R, "BASE_AWAY_R_m": BASE_AWAY_R},
-               "hex_heads": heads, "rows": rows, "tests": tests, "eval_rows": eval_rows,
-               "reproduction": checks, "seconds": time.perf_counter() - t_start,
-               "code": {"commit": git("rev-parse", "HEAD"),
-                        "workflow_uncommitted": git("status", "--porcelain", "--", "workflow").splitlines()}}
+               "hex_heads": heads, "rows": rows, "tests": tests, "seconds": time.perf_counter() - t_start}
     print("total", round(payload["seconds"]), "s; json:", write_json(args.name, payload, args))
     return 0
 

@@ -54,17 +54,20 @@ def test_anchors(tmp_path):
 
 
 def test_failure_modes(tmp_path):
-    """The smoke object is a hex nut: its head is found, one across-flats grasp is drawn, its
-    30-degree twin made (across corners), both simulated with their trials and turned back from
-    their trajectories; the run's first evaluated grasp re-simulated gives the run's p."""
-    d = run_bench("studies/bench_failure_modes.py", [], tmp_path)
-    assert d["per_class"] == 1 and set(d["hex_heads"]) == {SMOKE_OBJECT}
-    head = d["hex_heads"][SMOKE_OBJECT]
-    assert 0 < head["across_flats_m"] < 0.1 and head["z_range_m"][0] < head["z_range_m"][1]
+    """The bench's own kingpin bolt, made and run through the stages here: its head is found, one
+    across-flats grasp is drawn, its 30-degree twin made (across corners), both simulated with
+    their trials and turned back from their trajectories; each failed trial named with its phase."""
+    d = run_bench("studies/bench_failure_modes.py", ["--work", str(tmp_path / "work")], tmp_path)
+    assert d["per_class"] == 1 and set(d["hex_heads"]) == set(d["parts"]) == {"kingpin_bolt"}
+    assert d["parts"]["kingpin_bolt"]["family"] == "bolt" and d["parts"]["kingpin_bolt"]["dims"]["across_flats"] == 19.0
+    assert {"import", "repair", "decompose", "sample", "collide"} <= set(d["stage_seconds"]["kingpin_bolt"])
+    assert (tmp_path / "work/parts/kingpin_bolt.stl").exists() and (tmp_path / "work/results.key").exists()
+    head = d["hex_heads"]["kingpin_bolt"]
+    assert head["across_flats_m"] == pytest.approx(0.019, abs=1e-6) and head["z_range_m"][0] < head["z_range_m"][1]
     assert 0 <= head["flat_angle_deg"] < 60
     rows = {r["class"]: r for r in d["rows"]}
     assert list(rows) == ["across_corners", "across_flats"]
-    assert all((r["object"], r["gripper"]) == (SMOKE_OBJECT, "robotiq_2f85") for r in d["rows"])
+    assert all((r["object"], r["gripper"]) == ("kingpin_bolt", "robotiq_2f85") for r in d["rows"])
     flats, corners = rows["across_flats"], rows["across_corners"]
     assert flats["grasps"] == 1 and int(flats["pool"]) >= 1 and corners["grasps"] in (0, 1)
     (t,) = d["tests"]
@@ -75,14 +78,16 @@ def test_failure_modes(tmp_path):
         assert len(r["p"]) == r["grasps"] and all(0 <= p <= 1 for p in r["p"])
         assert all(unit(r[k]) for k in ("mean_p", "robust_rate", "nominal_rate", "held_of_started"))
         assert set(r["failed_trials"]) <= set(FAILURES) - {"none"}
+        assert sum(r["failed_trials_by_phase"].values()) == sum(r["failed_trials"].values())
+        assert all(k.split(" in ")[0] in r["failed_trials"] for k in r["failed_trials_by_phase"])
         assert len(r["head_turn"]["start_deg"]) == len(r["head_turn"]["settled_deg"]) == r["grasps"]
     assert flats["flat_offset_start_deg"] <= 10.0  # across flats: within ANGLE_TOL_DEG of a flat normal
     if corners["grasps"]:
         assert corners["flat_offset_start_deg"] >= 20.0  # across corners: within it of a diagonal
-    assert [r["class"] for r in d["eval_rows"]] == ["across_corners", "across_flats"]
-    (check,) = d["reproduction"]
-    assert len(check["run_p"]) == 1 and check["here_p"] == check["run_p"]
-    assert d["seconds"] > 0 and d["definitions"]["ANGLE_TOL_DEG"] == 10.0
+    assert d["seconds"] > 0 and d["definitions"]["ANGLE_TOL_DEG"] == 10.0 and d["settings"]["sample"]["points"] == 200
+    # a second run reuses the stores the first made (the key is the config and the parts)
+    again = run_bench("studies/bench_failure_modes.py", ["--work", str(tmp_path / "work")], tmp_path / "again")
+    assert again["rows"] == d["rows"] and not again["stage_seconds"]["kingpin_bolt"]
 
 
 def test_sapien_cost(tmp_path):
