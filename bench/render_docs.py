@@ -17,7 +17,8 @@ from elsewhere: the paper's, ACRONYM's, each with its source). ``PATH`` walks th
 list indices (``rows.0``) and selectors of a list of objects (``rows[object=axle,gripper=franka_panda]``
 takes the one row with those values; ``rows[gripper=franka_panda]*`` keeps all of them, for a table).
 ``FORMAT`` is a Python format spec (``.3f``, ``.1%``, ``d``, ``.0f``), ``n`` for a whole number with
-thousands separators (247,808), or ``-`` for the value as it is.
+thousands separators (247,808), or ``-`` for the value as it is (an object of counts as
+``name count, ...``).
 A table's ``COLUMNS`` is ``key:format`` items joined by commas, an item ``key:format=Header`` to name
 its column; its PATH must give a list of objects (or an object of objects: one row per key, ``_key``
 its name).
@@ -93,6 +94,8 @@ def walk(value: object, path: str) -> object:
 def fmt(value: object, spec: str) -> str:
     if isinstance(value, dict) and "value" in value and not isinstance(value["value"], dict):
         value = value["value"]  # a cited constant
+    if isinstance(value, dict) and spec == "-":  # counts by name (failures by reason): "name count, ..."
+        return ", ".join(f"{k} {v}" for k, v in value.items()) or "none"
     if spec == "-" or value is None or isinstance(value, str):
         return "n/a" if value is None else str(value)
     if isinstance(value, bool):
@@ -167,6 +170,14 @@ def render(text: str, cache: dict, where: str = "") -> str:
                            + m.group(6)), text)
     text = FIG.sub(guard(lambda m: f"<!-- fig {m.group(1)} {m.group(2)} {m.group(3)} -->"
                          f"{fmt(walk(_load(m.group(1), cache), m.group(2)), m.group(3))}<!-- /fig -->"), text)
+    # a marker the grammar above does not take (a space in its columns, a missing closing marker)
+    # would otherwise be left as it is, its figure never written
+    for kind, grammar in (("fig", FIG), ("table", TABLE), ("block", BLOCK)):
+        taken = {m.start() for m in grammar.finditer(text)}
+        for m in re.finditer(rf"<!-- {kind} ", text):
+            if m.start() not in taken:
+                line = text[m.start():].splitlines()[0][:120]
+                errors.append(f"{where}: {line}: not a {kind} marker this script reads (see its docstring)")
     if errors:
         raise RenderError("\n".join(errors))
     return text

@@ -88,6 +88,16 @@ def test_a_figure_changed_by_hand_fails(tmp_path):
     assert rd.render(edited, {}) != edited and rd.render(table, {}) == table
 
 
+def test_a_marker_the_script_cannot_read_is_an_error():
+    """A table marker with a space in its columns, and a figure without its closing marker, are
+    errors naming the page, not text left as it is with its figure never written."""
+    rd = _render_docs()
+    for text in ("x\n<!-- table anchors rows case:-=the case -->\n<!-- /table -->\n",
+                 "a <!-- fig anchors rows.0.load_N d -->70 b\n"):
+        with pytest.raises(rd.RenderError, match="page.md: .*not a (table|fig) marker"):
+            rd.render(text, {}, "page.md")
+
+
 def test_every_result_is_stamped_and_used():
     import json
 
