@@ -21,9 +21,10 @@ in MuJoCo. Parts: a 10 cm cube's face (the contact is the pad's rectangle), the 
 diagonal on the normal (a corner at the pad's centre), and a cylinder of radius 20 mm (a 96-sided
 hull, axis along the pad's length). A torque about the normal (or a force along the width) ramps
 from 0 to twice the corner capacity (twice mu N) over ``--ramp`` s; the breakaway is the value when
-the part has turned 1 degree (moved 1 mm): a few per cent above the true one, by the ramp's
-increase while the part starts to move. (At 0.1 degree and 0.1 mm MuJoCo's soft contacts had
-crept that far well before sliding, on spring tiles at 70 N at 0.44 mu N.)
+the part first turns faster than 1 rad/s (slides faster than 20 mm/s, :data:`TWIST_SPEED`): a few
+per cent above the true one, by the ramp's increase while the part starts to move. Beside it, the
+value when the part had turned 1 degree (moved 1 mm), ``*_at_1deg`` (``*_at_1mm``): where a contact
+creeps before it slides (MuJoCo's soft friction), the two differ.
 
 Beside each twist, its **lever** (breakaway / (mu N), m) and the analytic ones:
 
@@ -72,8 +73,18 @@ GRIPPERS = REPO / "data" / "grippers"
 #: kg: the part's mass; kg m^2: its moment about the normal (twist) and, where it may not turn, the
 #: one given to its other axes in MuJoCo (its joints lock them; SAPIEN locks them exactly)
 MASS, I_TWIST = 1.0, 1e-4
-#: what counts as moved: a twist of this many degrees, or a slide of this many metres
+#: what counts as moved (the figures ``*_at_1deg``): a twist of this many degrees, or a slide of
+#: this many metres
 TWIST_DEG, SLIDE_M = 1.0, 1e-3
+#: what counts as sliding (the breakaway): turning faster than this (rad/s), or sliding faster
+#: (m/s). Under the ramp a part that sticks moves only as its contacts give: measured in MuJoCo on
+#: spring tiles (the softest contact here), a twist of 7 N m/rad, so the ramp's 0.45 N m/s turns it
+#: at about 0.06 rad/s, and a slide at about 2 mm/s. Once it slides, the ramp's excess accelerates
+#: the 1 kg part (1e-4 kg m^2 about the normal) past these speeds within about 25 ms, 4 % of the
+#: ramp's value later. A criterion on the turned angle cannot tell the two apart where an engine's
+#: contact creeps (MuJoCo's soft friction had turned spring tiles 1 degree at 0.78 of the lever it
+#: slides at): chosen after seeing that, see docs/decisions.md
+TWIST_SPEED, SLIDE_SPEED = 1.0, 0.02
 #: m: the part cube's half size and the cylinder's radius
 CUBE, RADIUS = 0.05, 0.02
 CASES = ("face", "edge", "corner", "cylinder")
@@ -133,8 +144,27 @@ def uniform_lever(gripper, case: str) -> float:
     return {"edge": B / 2, "cylinder": B / 2, "corner": 0.0}[case]
 
 
-def _moved(test: str, q: float) -> bool:
-    return np.degrees(abs(q)) > TWIST_DEG if test == "twist" else abs(q) > SLIDE_M
+class _Watch:
+    """Under the ramp, the load at which the part first turned (slid) faster than
+    :data:`TWIST_SPEED` (:data:`SLIDE_SPEED`): ``speed``, the breakaway; and at which it had first
+    moved :data:`TWIST_DEG` (:data:`SLIDE_M`) from where the ramp began: ``angle``."""
+
+    def __init__(self, test: str, q0: float, dt: float):
+        self.test, self.q0, self.last, self.dt = test, q0, q0, dt
+        self.speed = self.angle = None
+
+    def step(self, load: float, q: float) -> bool:
+        """The part's coordinate after a step at ``load``; True once both are found."""
+        fast, far = (TWIST_SPEED, np.radians(TWIST_DEG)) if self.test == "twist" else (SLIDE_SPEED, SLIDE_M)
+        if self.speed is None and abs(q - self.last) / self.dt > fast:
+            self.speed = float(load)
+        if self.angle is None and abs(q - self.q0) > far:
+            self.angle = float(load)
+        self.last = q
+        return self.speed is not None and self.angle is not None
+
+    def result(self, contacts: int, spread) -> dict:
+        return {"breakaway": self.speed, "breakaway_moved": self.angle, "contacts": contacts, "spread": spread}
 
 
 def _sapien(gripper, boxes, case, test, load, mu, ramp, params, springs=None) -> dict:
@@ -197,16 +227,16 @@ def _sapien(gripper, boxes, case, test, load, mu, ramp, params, springs=None) ->
     for _ in range(int(0.25 / dt)):
         body.add_force_torque(press, np.zeros(3, dtype=np.float32))
         scene.step()
-    q0, top = q(), 2.0 * mu * load * (_corner(gripper) if test == "twist" else 1.0)
+    watch, top = _Watch(test, q(), dt), 2.0 * mu * load * (_corner(gripper) if test == "twist" else 1.0)
     contacts = sum(len(c.points) for c in scene.get_contacts())
     for k in range(int(ramp / dt)):
         v = top * (k + 1) * dt / ramp
         f = press + np.array([0.0, v if test == "slide" else 0.0, 0.0], dtype=np.float32)
         body.add_force_torque(f, np.array([v if test == "twist" else 0.0, 0.0, 0.0], dtype=np.float32))
         scene.step()
-        if _moved(test, q() - q0):
-            return {"breakaway": float(v), "contacts": contacts, "spread": None}
-    return {"breakaway": None, "contacts": contacts, "spread": None}
+        if watch.step(v, q()):
+            break
+    return watch.result(contacts, None)
 
 
 def _mujoco(gripper, boxes, case, test, load, mu, ramp, params, springs=None) -> dict:
@@ -242,21 +272,22 @@ def _mujoco(gripper, boxes, case, test, load, mu, ramp, params, springs=None) ->
     d.xfrc_applied[part, 0] = load
     for _ in range(int(0.25 / dt)):
         mujoco.mj_step(m, d)
-    q0, top = float(d.qpos[qi]), 2.0 * mu * load * (_corner(gripper) if test == "twist" else 1.0)
+    watch, top = _Watch(test, float(d.qpos[qi]), dt), 2.0 * mu * load * (_corner(gripper) if test == "twist" else 1.0)
     contacts = int(d.ncon)
     spread, c6 = None, np.zeros(6)
     for k in range(int(ramp / dt)):
         v = top * (k + 1) * dt / ramp
         d.xfrc_applied[part, 1 if test == "slide" else 3] = v
         mujoco.mj_step(m, d)
-        if _moved(test, float(d.qpos[qi]) - q0):
-            return {"breakaway": float(v), "contacts": contacts, "spread": spread}
-        normals = []
-        for i in range(d.ncon):
-            mujoco.mj_contactForce(m, d, i, c6)
-            normals.append(float(c6[0]))
-        spread = _spread(normals)
-    return {"breakaway": None, "contacts": contacts, "spread": spread}
+        if watch.step(v, float(d.qpos[qi])):
+            break
+        if watch.speed is None:  # the spread on the last step before it broke away
+            normals = []
+            for i in range(d.ncon):
+                mujoco.mj_contactForce(m, d, i, c6)
+                normals.append(float(c6[0]))
+            spread = _spread(normals)
+    return watch.result(contacts, spread)
 
 
 def _spread(normals: list[float]) -> float | None:
@@ -330,6 +361,7 @@ def main(argv: list[str] | None = None) -> None:
                         sl = fn(g, boxes, case, "slide", load, args.mu, args.ramp, p, springs)
                         mun = args.mu * load
                         lever = tw["breakaway"] / mun if tw["breakaway"] is not None else None
+                        moved = tw["breakaway_moved"] / mun if tw["breakaway_moved"] is not None else None
                         uni = uniform_lever(g, case)
                         rows.append({"gripper": gname, "engine": engine, "tiles": name,
                                      "case": case, "load_N": int(load) if float(load).is_integer() else load,
@@ -337,16 +369,20 @@ def main(argv: list[str] | None = None) -> None:
                                      "lever_mm": None if lever is None else 1e3 * lever,
                                      "uniform_mm": 1e3 * uni, "corner_mm": 1e3 * _corner(g),
                                      "over_uniform": lever / uni if lever is not None and uni > 0 else None,
+                                     "over_uniform_at_1deg": moved / uni if moved is not None and uni > 0 else None,
                                      "slide_breakaway_N": sl["breakaway"],
                                      "slide_over_muN": None if sl["breakaway"] is None else sl["breakaway"] / mun,
+                                     "slide_over_muN_at_1mm": None if sl["breakaway_moved"] is None
+                                     else sl["breakaway_moved"] / mun,
                                      "contacts": tw["contacts"], "twist_spread": tw["spread"]})
                         r = rows[-1]
                         print(f"{gname} {engine} {r['tiles']} {case} {load:g} N: lever {r['lever_mm']} mm, "
                               f"slide {r['slide_over_muN']}", flush=True)
     print(table(rows, ["gripper", "engine", "tiles", "case", "load_N", "lever_mm", "uniform_mm", "over_uniform",
-                       "slide_over_muN", "contacts", "twist_spread"]))
+                       "over_uniform_at_1deg", "slide_over_muN", "slide_over_muN_at_1mm", "contacts", "twist_spread"]))
     print("json:", write_json(args.name, {"mu": args.mu, "mass_kg": MASS, "ramp_s": args.ramp, "twist_deg": TWIST_DEG,
-                                          "slide_m": SLIDE_M, "rows": rows}, args))
+                                          "slide_m": SLIDE_M, "twist_speed_rad_s": TWIST_SPEED,
+                                          "slide_speed_m_s": SLIDE_SPEED, "rows": rows}, args))
 
 
 if __name__ == "__main__":

@@ -37,6 +37,7 @@ def test_anchors(tmp_path):
     points."""
     d = run_bench("studies/bench_anchors.py", [], tmp_path)
     assert (d["mu"], d["mass_kg"], d["ramp_s"]) == (0.5, 1.0, 2.0)
+    assert (d["twist_speed_rad_s"], d["slide_speed_m_s"], d["twist_deg"]) == (1.0, 0.02, 1.0)
     rows = d["rows"]
     key = [(r["engine"], r["tiles"], r["case"]) for r in rows]
     assert key == [(e, t, c) for t in ("1x1", "2x2", "2x2s") for e in ("sapien", "mujoco") for c in ("face", "edge")]
@@ -45,6 +46,9 @@ def test_anchors(tmp_path):
         assert 0 < r["lever_mm"] <= 2 * r["corner_mm"] * (1 + 1e-6), r
         assert r["over_uniform"] == pytest.approx(r["lever_mm"] / r["uniform_mm"])
         assert 0.9 < r["slide_over_muN"] < 1.2, r  # the ramp overshoots by up to ~10 %
+        assert 0 < r["over_uniform_at_1deg"] and 0.9 < r["slide_over_muN_at_1mm"] < 1.2, r
+        if r["engine"] == "sapien":  # PhysX's anchors hold until they slide: both criteria agree
+            assert r["over_uniform_at_1deg"] == pytest.approx(r["over_uniform"], rel=0.05), r
     face = {(r["engine"], r["tiles"]): r for r in rows if r["case"] == "face"}
     for e in ("sapien", "mujoco"):
         assert face[e, "1x1"]["lever_mm"] == pytest.approx(face[e, "1x1"]["corner_mm"], rel=0.15)
