@@ -12,6 +12,7 @@
 #   results/dataset/split.tsv, split/{split}.txt       train / val / test by object
 #   results/dataset/{gripper}.zarr (+ .manifest.json)  the merged dataset and its artifact hashes
 #   results/dataset/stats/{gripper}/                   per-object table, summary, plots (also in --report)
+#   results/benchmark/{gripper}/{baseline}/, table.md  with config["benchmark"]["baselines"]: the scores
 
 from snakemake.utils import min_version
 
@@ -32,6 +33,7 @@ include: "workflow/rules/common.smk"
 include: "workflow/rules/mesh.smk"
 include: "workflow/rules/grasps.smk"
 include: "workflow/rules/dataset.smk"
+include: "workflow/rules/benchmark.smk"
 
 
 report: "workflow/report/workflow.rst"
@@ -43,4 +45,6 @@ rule all:
         "results/dataset/split.tsv",
         expand("results/dataset/{gripper}.zarr", gripper=GRIPPERS),
         expand("results/dataset/stats/{gripper}/summary.json", gripper=GRIPPERS),
+        # the benchmark's tables, where config["benchmark"]["baselines"] names any
+        expand("results/benchmark/{gripper}/table.md", gripper=GRIPPERS if BASELINES else []),
     default_target: True

@@ -358,6 +358,14 @@ def test_the_retrieval_baseline_runs_as_a_generator(dataset, tmp_path):
     box = json.loads((out / "benchmark.json").read_text())["objects"]["box"]
     assert box["status"] == "ok" and box["grasps"] == 4 and box["collision_rate"] == 0.0
     assert box["success_rate"] == 1.0  # across the box's faces, from whichever side its turn gives
+    # benchmark-table: benchmarks side by side (the workflow's table of its baselines), each named
+    table = tmp_path / "table.md"
+    assert main(["benchmark-table", str(out), str(out), "--labels", "one", "two", "--out", str(table)]) == 0
+    md = table.read_text()
+    assert "| Object | Seed 0: one | Seed 0: two | Seed 1: one | Seed 1: two |" in md
+    assert "| box | 1.00 | 1.00 | 1.00 | 1.00 |" in md and "| box | two | 1.00 [" in md
+    assert main(["benchmark-table", str(out), "--labels", "one", "two"]) == 2
+    assert main(["benchmark-table", str(out), str(tmp_path)]) == 2  # no benchmark.json there
 
 
 # --- refusals ---------------------------------------------------------------------------------------

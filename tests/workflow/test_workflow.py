@@ -48,6 +48,27 @@ def test_lint_and_default_dry_run_plans_every_stage(tmp_path):
                         ("report", 1), ("split", 1), ("merge", n_grip), ("stats", n_grip)]:
         line = next((ln for ln in text.splitlines() if ln.split()[:1] == [rule]), None)
         assert line is not None and int(line.split()[1]) == count, (rule, line)
+    assert not any(ln.split()[:1] in (["train"], ["benchmark"]) for ln in text.splitlines())  # none by default
+    # with benchmark.baselines: per gripper the learned one trained, each scored, their table
+    cfg = yaml.safe_load((tmp_path / "config.yaml").read_text())
+    cfg["benchmark"] = {"baselines": ["prior", "learned"], "grasps": 20, "train_steps": 50}
+    (tmp_path / "config.yaml").write_text(yaml.safe_dump(cfg))
+    p = run(["-n", "-p", "--cores", "2", "--directory", str(tmp_path)], tmp_path)
+    text = p.stdout + p.stderr
+    for rule, count in [("train", n_grip), ("benchmark", 2 * n_grip), ("benchmark_table", n_grip)]:
+        line = next((ln for ln in text.splitlines() if ln.split()[:1] == [rule]), None)
+        assert line is not None and int(line.split()[1]) == count, (rule, line)
+    cmds = [ln.split("Shell command: ", 1)[1].strip() for ln in text.splitlines() if "Shell command: " in ln]
+    assert ("graspfactory train results/dataset/franka_panda.zarr --gripper "
+            f"{REPO}/data/grippers/franka_panda/gripper.yaml --out results/benchmark/franka_panda/model --seeds 0 1 "
+            "--steps 50 --torch-threads 1 > results/logs/train/franka_panda.log 2>&1") in cmds
+    learned = next(c for c in cmds if "--out results/benchmark/robotiq_2f85/learned" in c)
+    assert "--generator results/benchmark/robotiq_2f85/model/generator.py:generate" in learned
+    assert "--split test" in learned and "--grasps 20 --seeds 0 1" in learned
+    prior = next(c for c in cmds if "--out results/benchmark/franka_panda/prior" in c)
+    assert "--generator graspfactory.benchmark.baselines:prior" in prior
+    assert ("graspfactory benchmark-table results/benchmark/franka_panda/prior results/benchmark/franka_panda/learned "
+            "--labels prior learned --out results/benchmark/franka_panda/table.md") in " ".join(cmds)
 
 
 def check_eval_recording(rrd: Path, store: Path) -> dict:

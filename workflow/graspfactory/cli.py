@@ -21,6 +21,7 @@ from __future__ import annotations
 import argparse
 import json
 import logging
+import os
 import sys
 import warnings
 
@@ -249,6 +250,11 @@ def build_parser() -> argparse.ArgumentParser:
     ai.add_argument("--split", help="split table; default: every object in train")
 
     _benchmark_parser(command)
+    bt = command("benchmark-table", "the tables of several benchmarks side by side (each folder's benchmark.json, "
+                 "as graspfactory benchmark wrote it), as markdown")
+    bt.add_argument("results", nargs="+", help="folders holding benchmark.json, in the tables' order")
+    bt.add_argument("--labels", nargs="+", help="a name for each folder's column (default: its generator's entry point)")
+    bt.add_argument("--out", help="markdown file to write (default: standard output)")
     _train_parser(command)
     _make_parts_parser(command)
 
@@ -364,6 +370,8 @@ def _dispatch(args) -> int:
         return EXIT_OK
     if c == "benchmark":
         return _dispatch_benchmark(args)
+    if c == "benchmark-table":
+        return _dispatch_benchmark_table(args)
     if c == "train":
         return _dispatch_train(args)
     if c == "make-parts":
@@ -486,6 +494,29 @@ def _dispatch_benchmark(args) -> int:
         return EXIT_ERROR
     print(json.dumps({k: o[k] for k in ("objects", "failed", "success_rate", "wilson95", "collision_rate",
                                         "coverage", "emd")}))
+    return EXIT_OK
+
+
+def _dispatch_benchmark_table(args) -> int:
+    from .benchmark.table import markdown
+    from .store import write_atomic
+
+    results = []
+    for d in args.results:
+        f = os.path.join(d, "benchmark.json")
+        if not os.path.isfile(f):
+            print(f"graspfactory: error: benchmark-table: no benchmark.json in {d}", file=sys.stderr)
+            return EXIT_ERROR
+        results.append(json.loads(open(f).read()))
+    if args.labels and len(args.labels) != len(results):
+        print(f"graspfactory: error: benchmark-table: {len(args.labels)} labels for {len(results)} folders",
+              file=sys.stderr)
+        return EXIT_ERROR
+    text = markdown(results, args.labels)
+    if args.out:
+        write_atomic(args.out, text)
+    else:
+        sys.stdout.write(text)
     return EXIT_OK
 
 

@@ -119,6 +119,17 @@ def partial_path(target: str | os.PathLike, keep_suffix: bool = False) -> Path:
     return target.parent / name
 
 
+def write_atomic(path: str | os.PathLike, data: bytes | str) -> Path:
+    """``data`` (text is written as UTF-8) to ``path`` through a temporary sibling renamed into
+    place: a reader never sees it half written, and a killed writer leaves no file at ``path``."""
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    tmp = partial_path(path)
+    tmp.write_bytes(data.encode() if isinstance(data, str) else data)
+    os.replace(tmp, path)
+    return path
+
+
 def write_store(path: str | os.PathLike, arrays: dict[str, Array], meta: dict[str, Any],
                 consolidate: bool = False) -> Path:
     """Write a store atomically.

@@ -39,3 +39,23 @@ def object_source(wildcards):
 
 def gripper_spec(wildcards):
     return os.path.join(config["gripper_dir"], wildcards.gripper, "gripper.yaml")
+
+
+# The benchmark (rules/benchmark.smk): config["benchmark"], the baselines to score, their generators
+BENCHMARK = config["benchmark"]
+BASELINES = list(BENCHMARK["baselines"])
+#: each baseline's generator: an entry point of the package, or the trained model's
+BASELINE_ENTRY = {"prior": "graspfactory.benchmark.baselines:prior",
+                  "retrieval": "graspfactory.benchmark.baselines:retrieval"}
+
+
+def benchmark_inputs(wildcards):
+    """The dataset and gripper a baseline is scored on, and the learned one's trained model."""
+    inputs = {"store": f"results/dataset/{wildcards.gripper}.zarr", "spec": gripper_spec(wildcards)}
+    if wildcards.baseline == "learned":
+        inputs["model"] = f"results/benchmark/{wildcards.gripper}/model"
+    return inputs
+
+
+def benchmark_generator(wildcards, input):
+    return f"{input.model}/generator.py:generate" if wildcards.baseline == "learned" else BASELINE_ENTRY[wildcards.baseline]

@@ -50,7 +50,7 @@ from ..config import CONFIG_SCHEMA, load_schema, validate
 from ..errors import ConfigError, InputError
 from ..grippers import Gripper, find_gripper, load_gripper
 from ..physics.labels import FAILURES
-from ..store import jsonable, lib_versions, partial_path, read_arrays, store_digest
+from ..store import jsonable, lib_versions, partial_path, read_arrays, store_digest, write_atomic
 from . import DEFAULT_GRASPS, DEFAULT_POINTS, DEFAULT_SEEDS
 from .metrics import COVERAGE_ANGLE_DEG, COVERAGE_DISTANCE, Z95, collides, coverage, emd, wilson_interval
 
@@ -246,11 +246,6 @@ def write_npz(path: Path, arrays: dict[str, np.ndarray]) -> Path:
     return path
 
 
-def _write_text(path: Path, text: str) -> None:
-    path.parent.mkdir(parents=True, exist_ok=True)
-    tmp = partial_path(path)
-    tmp.write_text(text)
-    os.replace(tmp, path)
 
 
 def _rel(path: Path, out: Path) -> str:
@@ -441,7 +436,7 @@ def run_benchmark(dataset: str | os.PathLike, gripper: str | os.PathLike, out: s
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
     config_file = out / "config.yaml"
-    _write_text(config_file, yaml.safe_dump(settings, sort_keys=True))
+    write_atomic(config_file, yaml.safe_dump(settings, sort_keys=True))
     results: dict[str, dict] = {}
     for oid in ids:
         if oid in failed:
@@ -488,6 +483,6 @@ def run_benchmark(dataset: str | os.PathLike, gripper: str | os.PathLike, out: s
         "code_version": __version__, "libs": lib_versions(),
     }
     result = jsonable(result)
-    _write_text(out / "benchmark.json", json.dumps(result, indent=1) + "\n")
-    _write_text(out / "benchmark.md", markdown([result]))
+    write_atomic(out / "benchmark.json", json.dumps(result, indent=1) + "\n")
+    write_atomic(out / "benchmark.md", markdown([result]))
     return result

@@ -33,10 +33,13 @@ def _name(result: dict) -> str:
     return g["name"] if g["kind"] == "entry_point" else Path(g["name"]).name or g["name"]
 
 
-def markdown(results: list[dict]) -> str:
-    """The tables of one or more benchmarks' JSON (:func:`~.run.run_benchmark`'s result)."""
+def markdown(results: list[dict], names: list[str] | None = None) -> str:
+    """The tables of one or more benchmarks' JSON (:func:`~.run.run_benchmark`'s result), each
+    named by ``names`` (default: its generator's entry point, or its predictions' folder)."""
     first = results[0]
-    names = [_name(r) for r in results]
+    names = list(names) if names else [_name(r) for r in results]
+    if len(names) != len(results):
+        raise ValueError(f"{len(names)} names for {len(results)} benchmarks")
     several = len(results) > 1
     seeds = [str(s) for s in first["seeds"]]
     objects = list(dict.fromkeys(o for r in results for o in r["objects"]))

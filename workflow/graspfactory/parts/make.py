@@ -27,7 +27,7 @@ from typing import Any
 import trimesh
 
 from .. import seeds
-from ..store import partial_path
+from ..store import partial_path, write_atomic
 from . import VARIANTS
 from .csg import stl_bytes
 from .families import FAMILIES, GRIP_MAX_MM, MAX_EXTENT_MM, MIN_EXTENT_MM, snap
@@ -147,7 +147,7 @@ def make_parts(out: str | os.PathLike, per_family: int, seed: int, families: lis
     for p in parts:
         path = out / p.family / f"{p.object_id}.stl"
         path.parent.mkdir(parents=True, exist_ok=True)
-        _write(path, p.stl)
+        write_atomic(path, p.stl)
         rows.append((p.object_id, f"{p.family}/{p.object_id}.stl", hashlib.sha256(p.stl).hexdigest(), "mm", source,
                      LICENSE, p.family, p.group))
     tmp = partial_path(out / "manifest.tsv")
@@ -160,11 +160,7 @@ def make_parts(out: str | os.PathLike, per_family: int, seed: int, families: lis
               "parts": [{"object_id": p.object_id, "group": p.group, "family": p.family, "design": p.design,
                          "variant": p.variant, "values": p.values, "dims": asdict(p.dims),
                          "extents_mm": [round(float(e), 3) for e in p.mesh.extents]} for p in parts]}
-    _write(out / "parts.json", (json.dumps(record, indent=1, sort_keys=True) + "\n").encode())
+    write_atomic(out / "parts.json", (json.dumps(record, indent=1, sort_keys=True) + "\n").encode())
     return parts
 
 
-def _write(path: Path, data: bytes) -> None:
-    tmp = partial_path(path)
-    tmp.write_bytes(data)
-    os.replace(tmp, path)

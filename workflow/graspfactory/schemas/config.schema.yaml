@@ -753,6 +753,53 @@ properties:
           Other datasets' mesh metrics to overlay on the density curves: name -> TSV with columns
           triangles, vertices, edge_length_mean, edge_length_std (metres), as written by
           `graspfactory mesh-metrics` (e.g. from ACRONYM's files).
+  benchmark:
+    type: object
+    additionalProperties: false
+    default: {}
+    description: >
+      The grasp-generator benchmark run by the workflow (docs/benchmark.md): for each gripper, each
+      baseline named here scored by graspfactory benchmark on the dataset's own split
+      (results/benchmark/<gripper>/<baseline>/), the learned one trained first by graspfactory train
+      on the train split (results/benchmark/<gripper>/model/), and their tables side by side
+      (results/benchmark/<gripper>/table.md). None by default: the default run makes the dataset only.
+    properties:
+      baselines:
+        type: array
+        uniqueItems: true
+        items: {enum: [prior, retrieval, learned]}
+        default: []
+        x-unit: "-"
+        x-source: "software: prior, the sampler's collision-free candidates (the floor); retrieval, the nearest training part's grasps; learned, graspfactory train's generator"
+        description: The baselines to score, in the tables' order.
+      split:
+        enum: [train, val, test]
+        default: test
+        x-unit: "-"
+        x-source: "the paper scores unseen objects (its test split)"
+        description: Whose objects are scored.
+      grasps:
+        type: integer
+        minimum: 1
+        default: 100
+        x-unit: "grasps per object and seed"
+        x-source: "the paper's simulation table: 100 generated grasps per part"
+        description: Grasps scored per object and generator seed.
+      seeds:
+        type: array
+        items: {type: integer}
+        minItems: 2
+        default: [0, 1]
+        x-unit: "-"
+        x-source: "the paper's simulation table: two rounds"
+        description: The generators' seeds (the learned baseline trains one model per seed).
+      train_steps:
+        type: integer
+        minimum: 1
+        default: 2000
+        x-unit: "optimiser steps per model"
+        x-source: "software: graspfactory train's default (about a minute per model on one core)"
+        description: graspfactory train's --steps for the learned baseline.
   evaluate:
     type: object
     additionalProperties: false
