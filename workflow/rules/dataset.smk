@@ -40,7 +40,9 @@ rule merge:
     params:
         results=lambda w, input: os.path.dirname(os.path.dirname(input.split)),
         p=section_json("dataset"),
-        config=lambda w: json.dumps(config, sort_keys=True),
+        # the config the dataset was made with: not the benchmark's section, which scores it
+        # afterwards (a change there must not rebuild the dataset)
+        config=lambda w: json.dumps({k: v for k, v in config.items() if k != "benchmark"}, sort_keys=True),
         version=GF_VERSION,
     threads: 2
     log:
