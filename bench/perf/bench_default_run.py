@@ -15,7 +15,10 @@ collision_free, evaluated, successes, success_rate (robust), nominal_success_rat
 p_counts (evaluated grasps per value of p), failures (per reason, of the evaluated grasps),
 negatives, split), ``rows`` (per object and gripper: evaluated, successes, success_rate,
 nominal_success_rate, mean_p), ``wall_s``, ``cores``, ``rule_seconds`` (the rules' benchmark
-seconds summed per rule), ``objects``.
+seconds summed per rule), ``objects``, and where the config's ``benchmark`` section names
+baselines (``config.benchmark.yaml``), ``benchmark``: per gripper and baseline the overall figures
+of its ``benchmark.json`` (success rate with its Wilson interval and per seed, collision rate,
+coverage, EMD).
 """
 
 from __future__ import annotations
@@ -108,6 +111,23 @@ def _dropped_on_approach(work: Path, gripper: str) -> int | None:
     return total
 
 
+#: what the JSON keeps of each baseline's benchmark.json (its ``overall``)
+BENCHMARK_KEYS = ("objects", "failed", "grasps", "successes", "success_rate", "wilson95", "success_rate_by_seed",
+                  "collision_rate", "coverage", "emd")
+
+
+def benchmark_summary(work: Path, grippers: list[str], baselines: list[str]) -> list[dict]:
+    """The benchmark's overall figures per gripper and baseline, where the config ran it
+    (results/benchmark/<gripper>/<baseline>/benchmark.json): one row each."""
+    rows = []
+    for g in grippers:
+        for b in baselines:
+            r = json.loads((work / "results" / "benchmark" / g / b / "benchmark.json").read_text())
+            rows.append({"gripper": g, "baseline": b, "split": r["split"], "grasps_per_seed": r["grasps"],
+                         "seeds": r["seeds"], **{k: r["overall"][k] for k in BENCHMARK_KEYS}})
+    return rows
+
+
 def rule_seconds(work: Path) -> dict[str, float]:
     """Snakemake's benchmark seconds (wall, per job) summed per rule."""
     jobs = read_benchmarks(work / "results")
@@ -132,13 +152,18 @@ def main(argv: list[str] | None = None) -> None:
     if not args.reuse:
         wall = run_workflow(work, cfg, args.cores)
     summary = summarise(work, cfg["grippers"])
+    baselines = list((cfg.get("benchmark") or {}).get("baselines") or [])
     payload = {"config": os.path.relpath(Path(args.config).resolve(), REPO), "objects": len(
         {r["object"] for r in summary["rows"]}), "cores": args.cores, "reused": args.reuse,
-        "wall_s": None if wall is None else round(wall, 1), "rule_seconds": rule_seconds(work), **summary}
+        "wall_s": None if wall is None else round(wall, 1), "rule_seconds": rule_seconds(work), **summary,
+        "benchmark": benchmark_summary(work, cfg["grippers"], baselines)}
     cols = ["objects", "evaluated", "successes", "success_rate", "nominal_success_rate", "mean_p"]
     print(table([dict(v, gripper=g) for g, v in summary["grippers"].items()], ["gripper", *cols]))
     for g, v in summary["grippers"].items():
         print(f"{g}: p counts {v['p_counts']}; failures {v['failures']}")
+    if payload["benchmark"]:
+        print(table(payload["benchmark"], ["gripper", "baseline", "objects", "success_rate", "collision_rate", "coverage",
+                                           "emd"]))
     print(f"wall {payload['wall_s']} s on {args.cores} cores")
     print("json:", write_json(args.name, payload, args))
 

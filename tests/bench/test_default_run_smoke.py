@@ -25,6 +25,7 @@ def test_default_run(tmp_path):
     assert 0 <= a["nominal_stopped"] <= 3
     assert (a["nominal_stop_mm"] is None) == (a["nominal_stopped"] == 0)
     assert 0 <= s["dropped_on_approach"] <= s["candidates"] - s["collision_free"]
+    assert d["benchmark"] == []  # the default config scores no baseline
     (row,) = d["rows"]
     assert row["object"] == "kingpin_nut" and row["gripper"] == g and row["evaluated"] == 3
     for rule in ("import_object", "repair", "sample", "collide", "cluster", "evaluate", "merge", "stats"):
