@@ -300,7 +300,7 @@ def smoke_overrides(raw: dict) -> dict:
     return raw
 
 
-def _write_if_changed(path: Path, data: bytes) -> None:
+def write_if_changed(path: Path, data: bytes) -> None:
     """``data`` into ``path`` atomically, unless the file already holds it (its time then stays,
     so the smoke cache keyed on it is not rebuilt)."""
     if not path.exists() or path.read_bytes() != data:
@@ -320,27 +320,35 @@ def smoke_box_manifest() -> Path:
     folder = OUT / "smoke" / "box"
     folder.mkdir(parents=True, exist_ok=True)
     data = trimesh.creation.box(extents=(50.0, 30.0, 40.0)).export(file_type="stl")
-    _write_if_changed(folder / "box.stl", data)
+    write_if_changed(folder / "box.stl", data)
     manifest = folder / "manifest.tsv"
-    _write_if_changed(manifest, ("object_id\tpath\tsha256\tunits\tsource\tlicense\n"
+    write_if_changed(manifest, ("object_id\tpath\tsha256\tunits\tsource\tlicense\n"
                                  f"box\tbox.stl\t{hashlib.sha256(data).hexdigest()}\tmm\tgraspfactory bench/_common.py"
                                  "\tCC0-1.0\n").encode())
     return manifest
 
 
+def cache_key(settings: object, inputs: list[Path]) -> str:
+    """What a bench's cached stores depend on: ``settings`` (JSON), the package's code and data
+    (its modules and schemas, the grippers) and the ``inputs`` (manifests, meshes). A change to any
+    of them gives another key."""
+    import hashlib
+
+    h = hashlib.sha256(json.dumps(settings, sort_keys=True, default=str).encode())
+    code = sorted((REPO / "workflow" / "graspfactory").rglob("*.py")) + sorted(
+        (REPO / "workflow" / "graspfactory").rglob("*.yaml")) + sorted(
+        p for p in (REPO / "data" / "grippers").rglob("*") if p.is_file())
+    for p in code:
+        h.update(str(p.relative_to(REPO)).encode() + b"\0" + p.read_bytes())
+    for p in inputs:
+        h.update(Path(p).name.encode() + b"\0" + Path(p).read_bytes())
+    return h.hexdigest()
+
+
 def _smoke_key(cfg: dict, object_id: str) -> str:
     """What the cached smoke results depend on: their config, the package's code and data (the
     grippers, the object's mesh). A change to any of them rebuilds the cache."""
-    import hashlib
-
-    h = hashlib.sha256(json.dumps([object_id, cfg], sort_keys=True, default=str).encode())
-    files = sorted((REPO / "workflow" / "graspfactory").rglob("*.py")) + sorted(
-        (REPO / "workflow" / "graspfactory").rglob("*.yaml")) + sorted(
-        p for p in (REPO / "data" / "grippers").rglob("*") if p.is_file()) + [
-        Path(cfg["manifest"]), Path(cfg["manifest"]).parent / f"{object_id}.stl"]
-    for p in files:
-        h.update(str(p.relative_to(REPO)).encode() + b"\0" + p.read_bytes())
-    return h.hexdigest()
+    return cache_key([object_id, cfg], [Path(cfg["manifest"]), Path(cfg["manifest"]).parent / f"{object_id}.stl"])
 
 
 def _write_benchmark(path: Path, wall_s: float, cpu_s: float) -> None:

@@ -41,9 +41,11 @@ RESULTS = BENCH / "results"
 CITED = BENCH / "cited.yaml"
 PAGES = [REPO / "README.md", *sorted((REPO / "docs").rglob("*.md"))]
 
-FIG = re.compile(r"<!-- fig (\S+) (\S+) (\S+) -->(.*?)<!-- /fig -->", re.S)
-TABLE = re.compile(r"(<!-- table (\S+) (\S+) (\S+) -->\n)(.*?)(<!-- /table -->)", re.S)
-BLOCK = re.compile(r"(<!-- block (\S+) -->\n)(.*?)(<!-- /block -->)", re.S)
+# a marker's text never runs past another opening marker of its kind: one whose closing marker is
+# missing is then refused (below), not closed by the next one's, which would swallow the text between
+FIG = re.compile(r"<!-- fig (\S+) (\S+) (\S+) -->((?:(?!<!-- fig ).)*?)<!-- /fig -->", re.S)
+TABLE = re.compile(r"(<!-- table (\S+) (\S+) (\S+) -->\n)((?:(?!<!-- table ).)*?)(<!-- /table -->)", re.S)
+BLOCK = re.compile(r"(<!-- block (\S+) -->\n)((?:(?!<!-- block ).)*?)(<!-- /block -->)", re.S)
 SELECT = re.compile(r"^(\w+)\[([^\]]*)\](\*?)$")
 
 
@@ -155,6 +157,16 @@ BLOCKS = {"provenance": _provenance, "cited": _cited, "configuration": _configur
 
 def render(text: str, cache: dict, where: str = "") -> str:
     errors = []
+    # a marker the grammar above does not take (a space in its columns, a missing closing marker)
+    # would otherwise be left as it is, its figure never written
+    for kind, grammar in (("fig", FIG), ("table", TABLE), ("block", BLOCK)):
+        taken = {m.start() for m in grammar.finditer(text)}
+        for m in re.finditer(rf"<!-- {kind} ", text):
+            if m.start() not in taken:
+                line = text[m.start():].splitlines()[0][:120]
+                errors.append(f"{where}: {line}: not a {kind} marker this script reads (see its docstring)")
+    if errors:
+        raise RenderError("\n".join(errors))
 
     def guard(fn):
         def inner(m):
@@ -170,14 +182,6 @@ def render(text: str, cache: dict, where: str = "") -> str:
                            + m.group(6)), text)
     text = FIG.sub(guard(lambda m: f"<!-- fig {m.group(1)} {m.group(2)} {m.group(3)} -->"
                          f"{fmt(walk(_load(m.group(1), cache), m.group(2)), m.group(3))}<!-- /fig -->"), text)
-    # a marker the grammar above does not take (a space in its columns, a missing closing marker)
-    # would otherwise be left as it is, its figure never written
-    for kind, grammar in (("fig", FIG), ("table", TABLE), ("block", BLOCK)):
-        taken = {m.start() for m in grammar.finditer(text)}
-        for m in re.finditer(rf"<!-- {kind} ", text):
-            if m.start() not in taken:
-                line = text[m.start():].splitlines()[0][:120]
-                errors.append(f"{where}: {line}: not a {kind} marker this script reads (see its docstring)")
     if errors:
         raise RenderError("\n".join(errors))
     return text

@@ -21,7 +21,8 @@ in MuJoCo. Parts: a 10 cm cube's face (the contact is the pad's rectangle), the 
 diagonal on the normal (a corner at the pad's centre), and a cylinder of radius 20 mm (a 96-sided
 hull, axis along the pad's length). A torque about the normal (or a force along the width) ramps
 from 0 to twice the corner capacity (twice mu N) over ``--ramp`` s; the breakaway is the value when
-the part first turns faster than 1 rad/s (slides faster than 20 mm/s, :data:`TWIST_SPEED`): a few
+the part first turns faster than 1 rad/s (slides faster than 20 mm/s) over 25 ms (:data:`TWIST_SPEED`,
+:data:`SPEED_WINDOW`): a few
 per cent above the true one, by the ramp's increase while the part starts to move. Beside it, the
 value when the part had turned 1 degree (moved 1 mm), ``*_at_1deg`` (``*_at_1mm``): where a contact
 creeps before it slides (MuJoCo's soft friction), the two differ.
@@ -60,6 +61,7 @@ edge, one load. Prints a table and writes bench/results/NAME.json.
 from __future__ import annotations
 
 import argparse
+import collections
 import sys
 from pathlib import Path
 
@@ -77,14 +79,18 @@ MASS, I_TWIST = 1.0, 1e-4
 #: this many metres
 TWIST_DEG, SLIDE_M = 1.0, 1e-3
 #: what counts as sliding (the breakaway): turning faster than this (rad/s), or sliding faster
-#: (m/s). Under the ramp a part that sticks moves only as its contacts give: measured in MuJoCo on
-#: spring tiles (the softest contact here), a twist of 7 N m/rad, so the ramp's 0.45 N m/s turns it
-#: at about 0.06 rad/s, and a slide at about 2 mm/s. Once it slides, the ramp's excess accelerates
-#: the 1 kg part (1e-4 kg m^2 about the normal) past these speeds within about 25 ms, 4 % of the
-#: ramp's value later. A criterion on the turned angle cannot tell the two apart where an engine's
-#: contact creeps (MuJoCo's soft friction had turned spring tiles 1 degree at 0.78 of the lever it
-#: slides at): chosen after seeing that, see docs/decisions.md
+#: (m/s), over :data:`SPEED_WINDOW` s. Under the ramp a part that sticks moves only as its contacts
+#: give: measured in MuJoCo on spring tiles (the softest contact here, a twist stiffness of about
+#: 7 N m/rad), the 70 N ramp's 0.45 N m/s turns it at about 0.06 rad/s. Once it slides, the ramp's
+#: excess accelerates the 1 kg part (1e-4 kg m^2 about the normal) past these speeds: a twist at
+#: 70 N within about 25 ms (4 % of the ramp's value later), a slide within 35 ms at 70 N and 90 ms
+#: at 10 N (up to 9 %). A criterion on the turned angle cannot tell creep from sliding where an
+#: engine's contact creeps (MuJoCo's soft friction had turned spring tiles 1 degree at 0.68 of the
+#: torque they slid at): chosen after seeing that, see docs/decisions.md
 TWIST_SPEED, SLIDE_SPEED = 1.0, 0.02
+#: s: the speed is the mean over this long, so that a contact's one-step jolt (a corner settling
+#: onto a tile) is not taken for sliding
+SPEED_WINDOW = 0.025
 #: m: the part cube's half size and the cylinder's radius
 CUBE, RADIUS = 0.05, 0.02
 CASES = ("face", "edge", "corner", "cylinder")
@@ -150,17 +156,20 @@ class _Watch:
     moved :data:`TWIST_DEG` (:data:`SLIDE_M`) from where the ramp began: ``angle``."""
 
     def __init__(self, test: str, q0: float, dt: float):
-        self.test, self.q0, self.last, self.dt = test, q0, q0, dt
+        self.test, self.q0, self.dt = test, q0, dt
+        self.window = max(1, int(round(SPEED_WINDOW / dt)))  # steps
+        self.past = collections.deque([q0], maxlen=self.window + 1)
         self.speed = self.angle = None
 
     def step(self, load: float, q: float) -> bool:
         """The part's coordinate after a step at ``load``; True once both are found."""
         fast, far = (TWIST_SPEED, np.radians(TWIST_DEG)) if self.test == "twist" else (SLIDE_SPEED, SLIDE_M)
-        if self.speed is None and abs(q - self.last) / self.dt > fast:
+        self.past.append(q)
+        moved = abs(q - self.past[0])  # over the window (or since the ramp began, before a window's time)
+        if self.speed is None and moved > fast * self.window * self.dt:
             self.speed = float(load)
         if self.angle is None and abs(q - self.q0) > far:
             self.angle = float(load)
-        self.last = q
         return self.speed is not None and self.angle is not None
 
     def result(self, contacts: int, spread) -> dict:
@@ -382,7 +391,8 @@ def main(argv: list[str] | None = None) -> None:
                        "over_uniform_at_1deg", "slide_over_muN", "slide_over_muN_at_1mm", "contacts", "twist_spread"]))
     print("json:", write_json(args.name, {"mu": args.mu, "mass_kg": MASS, "ramp_s": args.ramp, "twist_deg": TWIST_DEG,
                                           "slide_m": SLIDE_M, "twist_speed_rad_s": TWIST_SPEED,
-                                          "slide_speed_m_s": SLIDE_SPEED, "rows": rows}, args))
+                                          "slide_speed_m_s": SLIDE_SPEED, "speed_window_s": SPEED_WINDOW,
+                                          "rows": rows}, args))
 
 
 if __name__ == "__main__":

@@ -88,7 +88,6 @@ from __future__ import annotations
 
 import argparse
 import dataclasses
-import json
 import shutil
 import sys
 import time
@@ -101,7 +100,8 @@ from scipy.spatial.transform import Rotation
 from scipy.stats import mannwhitneyu, wilcoxon
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
-from _common import OUT, parse, prepare_object, repo_config, smoke_overrides, table, write_json  # noqa: E402
+from _common import (OUT, cache_key, parse, prepare_object, repo_config, smoke_overrides, table,  # noqa: E402
+                     write_if_changed, write_json)
 
 from graspfactory import seeds  # noqa: E402
 from graspfactory.config import load_config  # noqa: E402
@@ -113,9 +113,8 @@ from graspfactory.physics.protocol import phase_names  # noqa: E402
 from graspfactory.physics.robust import settings, trials_for  # noqa: E402
 from graspfactory.physics.stages import evaluate_grasps, evaluate_robust, object_model, protocol_for  # noqa: E402
 from graspfactory.stage import read_mesh  # noqa: E402
-from graspfactory.store import file_sha256, read_arrays  # noqa: E402
+from graspfactory.store import file_sha256, read_arrays, write_atomic  # noqa: E402
 
-REPO = Path(__file__).resolve().parents[2]
 GRIPPERS = ("franka_panda", "robotiq_2f85")
 AXIS_TOL_DEG = 10.0   # closing axis within this of perpendicular to the hex head's axis
 ANGLE_TOL_DEG = 10.0  # across flats: within this of a flat normal; across corners: of a diagonal
@@ -258,12 +257,20 @@ def head_turn(obj, gripper, poses, widths, params, head) -> dict:
     return {"start_deg": start, "settled_deg": settled}
 
 
+def failed_phase(outcome, phases: list[str]) -> str:
+    """The phase a failed trial failed in (``phases``: :func:`~graspfactory.physics.protocol.
+    phase_names`), "start" where its hand started in the part (``initial_collision``)."""
+    if outcome.failure == "initial_collision" or not 0 <= outcome.failure_phase < len(phases):
+        return "start"
+    return phases[outcome.failure_phase]
+
+
 def summary(labels, threshold: float, phases: list[str]) -> dict:
     p = np.array([lb.probability for lb in labels])
     fails = Counter(o.failure for lb in labels for o in lb.outcomes if not o.success)
-    # the cause: each failed trial's reason and the phase it failed in
-    causes = Counter(f"{o.failure} in {phases[o.failure_phase] if 0 <= o.failure_phase < len(phases) else 'start'}"
-                     for lb in labels for o in lb.outcomes if not o.success)
+    # the cause: each failed trial's reason and the phase it failed in ("start": a trial whose hand
+    # started in the part, before any phase)
+    causes = Counter(f"{o.failure} in {failed_phase(o, phases)}" for lb in labels for o in lb.outcomes if not o.success)
     turn = [o.slip_rotation for lb in labels for o in lb.outcomes[:1] if np.isfinite(o.slip_rotation)]
     spin = [lb.outcomes[0].motion_closing_angular for lb in labels]
     started = [o.success for lb in labels for o in lb.outcomes if o.failure != "initial_collision"]
@@ -301,27 +308,29 @@ def fmt_fail(d: dict) -> str:
 def make_parts(work: Path, names: list[str], cfg: dict) -> tuple[Path, dict]:
     """The parts ``names`` (:data:`PARTS`) as STL files (mm) with their manifest, under ``work``,
     then each through the pipeline's stages to ``collision_free.zarr`` at ``cfg`` (into
-    ``work/results``, kept where it is there: the stores name what they were made from). Returns
-    the results folder and each stage's seconds per part."""
+    ``work/results``). The stores are kept for the next run where ``results.key`` says they were
+    made from the same config, code and parts (``_common.cache_key``); otherwise they are made
+    again, the key removed first and written when every part is done, so an interrupted build is
+    never taken for a finished one. Returns the results folder and each stage's seconds per part."""
     parts = work / "parts"
     parts.mkdir(parents=True, exist_ok=True)
-    rows = ["object_id\tpath\tsha256\tunits\tsource\tlicense"]
+    rows, stls = ["object_id\tpath\tsha256\tunits\tsource\tlicense"], []
     for name in names:
         family, dims = PARTS[name]
         data, _ = stl_bytes(FAMILIES[family].build(dims))
         f = parts / f"{name}.stl"
-        if not f.exists() or f.read_bytes() != data:
-            f.write_bytes(data)
+        write_if_changed(f, data)
+        stls.append(f)
         rows.append(f"{name}\t{f}\t{file_sha256(f)}\tmm\tgraspfactory\tCC0-1.0")
     manifest = parts / "manifest.tsv"
-    manifest.write_text("\n".join(rows) + "\n")
-    res = work / "results"
-    key = work / "results.key"  # what the stores were made from: a change rebuilds them all
-    made = json.dumps({"config": cfg, "manifest": manifest.read_text()}, sort_keys=True, default=str)
+    write_if_changed(manifest, ("\n".join(rows) + "\n").encode())
+    res, key = work / "results", work / "results.key"
+    made = cache_key({"config": cfg, "parts": names}, [manifest, *stls])
     if not key.exists() or key.read_text() != made:
+        key.unlink(missing_ok=True)
         shutil.rmtree(res, ignore_errors=True)
     times = {name: prepare_object(manifest, name, res, cfg, reuse=True) for name in names}
-    key.write_text(made)
+    write_atomic(key, made)
     return res, times
 
 

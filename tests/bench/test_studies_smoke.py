@@ -15,6 +15,9 @@ from conftest import REPO, run_bench
 
 from graspfactory.physics.labels import FAILURES
 
+#: where a failure-mode trial can fail: the protocol's phases, or before any ("start")
+PHASES = {"start", "close", "settle", "lift", "rotate", "lower", "shake"}
+
 sys.path.insert(0, str(REPO / "bench"))  # as the benches do
 from _common import SMOKE_OBJECT  # noqa: E402
 
@@ -33,11 +36,11 @@ def test_anchors(tmp_path):
     """The Panda's pad, as one box, as 2 x 2 tiles and as 2 x 2 tiles on springs, on a face and an
     edge, in both engines: every case breaks away within the ramp, in twist below twice the corner
     lever and in sliding near mu N; the box's face twist lever is its corners' (1.85 times the
-    uniform pressure's), the tiles' is less, on springs less again; the tiles make more contact
-    points."""
+    uniform pressure's), the spring tiles' is less than the rigid tiles'; the tiles make more
+    contact points."""
     d = run_bench("studies/bench_anchors.py", [], tmp_path)
     assert (d["mu"], d["mass_kg"], d["ramp_s"]) == (0.5, 1.0, 2.0)
-    assert (d["twist_speed_rad_s"], d["slide_speed_m_s"], d["twist_deg"]) == (1.0, 0.02, 1.0)
+    assert (d["twist_speed_rad_s"], d["slide_speed_m_s"], d["twist_deg"], d["speed_window_s"]) == (1.0, 0.02, 1.0, 0.025)
     rows = d["rows"]
     key = [(r["engine"], r["tiles"], r["case"]) for r in rows]
     assert key == [(e, t, c) for t in ("1x1", "2x2", "2x2s") for e in ("sapien", "mujoco") for c in ("face", "edge")]
@@ -52,9 +55,13 @@ def test_anchors(tmp_path):
     face = {(r["engine"], r["tiles"]): r for r in rows if r["case"] == "face"}
     for e in ("sapien", "mujoco"):
         assert face[e, "1x1"]["lever_mm"] == pytest.approx(face[e, "1x1"]["corner_mm"], rel=0.15)
-        assert face[e, "2x2"]["lever_mm"] < 0.9 * face[e, "1x1"]["lever_mm"]
         assert face[e, "2x2"]["contacts"] > face[e, "1x1"]["contacts"]
-        assert face[e, "2x2s"]["lever_mm"] < face[e, "2x2"]["lever_mm"]
+        assert face[e, "2x2s"]["lever_mm"] < 0.9 * face[e, "2x2"]["lever_mm"]
+    # rigid tiles: PhysX's anchors move to the tiles' corners; MuJoCo's solver moves the load out to
+    # the outermost points (its largest point force several times the mean), so at 10 N the part
+    # slides at about the one box's lever
+    assert face["sapien", "2x2"]["lever_mm"] < 0.9 * face["sapien", "1x1"]["lever_mm"]
+    assert face["mujoco", "2x2"]["twist_spread"] > 1.5 * face["mujoco", "2x2s"]["twist_spread"]
 
 
 def test_failure_modes(tmp_path):
@@ -83,7 +90,9 @@ def test_failure_modes(tmp_path):
         assert all(unit(r[k]) for k in ("mean_p", "robust_rate", "nominal_rate", "held_of_started"))
         assert set(r["failed_trials"]) <= set(FAILURES) - {"none"}
         assert sum(r["failed_trials_by_phase"].values()) == sum(r["failed_trials"].values())
-        assert all(k.split(" in ")[0] in r["failed_trials"] for k in r["failed_trials_by_phase"])
+        for k in r["failed_trials_by_phase"]:
+            reason, phase = k.split(" in ")
+            assert reason in r["failed_trials"] and phase in PHASES, k
         assert len(r["head_turn"]["start_deg"]) == len(r["head_turn"]["settled_deg"]) == r["grasps"]
     assert flats["flat_offset_start_deg"] <= 10.0  # across flats: within ANGLE_TOL_DEG of a flat normal
     if corners["grasps"]:
@@ -92,6 +101,25 @@ def test_failure_modes(tmp_path):
     # a second run reuses the stores the first made (the key is the config and the parts)
     again = run_bench("studies/bench_failure_modes.py", ["--work", str(tmp_path / "work")], tmp_path / "again")
     assert again["rows"] == d["rows"] and not again["stage_seconds"]["kingpin_bolt"]
+
+
+def test_failure_modes_name_each_failed_trials_phase():
+    """A trial that started in the part fails at the start, the others in the phase they failed in
+    (counted by reason and phase; held trials are not counted)."""
+    import importlib.util
+    from types import SimpleNamespace as O
+
+    spec = importlib.util.spec_from_file_location("fm", REPO / "bench/studies/bench_failure_modes.py")
+    fm = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(fm)
+    out = lambda ok, f="none", ph=-1: O(success=ok, failure=f, failure_phase=ph, slip_rotation=0.01,  # noqa: E731
+                                        motion_closing_angular=0.0)
+    labels = [O(probability=0.5, outcomes=[out(True), out(False, "initial_collision", 0)]),
+              O(probability=0.0, outcomes=[out(False, "lost", 4), out(False, "lost", 4)])]
+    s = fm.summary(labels, 0.5, ["close", "settle", "lift", "rotate", "lower", "shake"])
+    assert s["failed_trials"] == {"initial_collision": 1, "lost": 2}
+    assert s["failed_trials_by_phase"] == {"initial_collision in start": 1, "lost in lower": 2}
+    assert (s["grasps"], s["robust_rate"], s["held_of_started"]) == (2, 0.5, pytest.approx(1 / 3))
 
 
 def test_sapien_cost(tmp_path):

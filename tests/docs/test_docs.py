@@ -93,7 +93,9 @@ def test_a_marker_the_script_cannot_read_is_an_error():
     errors naming the page, not text left as it is with its figure never written."""
     rd = _render_docs()
     for text in ("x\n<!-- table anchors rows case:-=the case -->\n<!-- /table -->\n",
-                 "a <!-- fig anchors rows.0.load_N d -->70 b\n"):
+                 "a <!-- fig anchors rows.0.load_N d -->70 b\n",
+                 # the first has no closing marker: the second's must not close it over the text between
+                 "a <!-- fig anchors mu .2f -->0.1 prose b <!-- fig anchors ramp_s .1f -->9<!-- /fig --> end\n"):
         with pytest.raises(rd.RenderError, match="page.md: .*not a (table|fig) marker"):
             rd.render(text, {}, "page.md")
 

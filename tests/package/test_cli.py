@@ -11,7 +11,7 @@ import pytest
 from graspfactory.cli import EXIT_CODES, STAGES, build_parser, main
 
 USER_COMMANDS = {"manifest", "evaluate-grasps", "audit", "show", "report", "diff", "stats", "mesh-metrics", "acronym-export",
-                 "acronym-import", "benchmark", "train", "make-parts"}
+                 "acronym-import", "benchmark", "benchmark-table", "train", "make-parts"}
 
 
 def _subparsers(parser: argparse.ArgumentParser) -> dict[str, argparse.ArgumentParser]:

@@ -504,15 +504,17 @@ def _dispatch_benchmark_table(args) -> int:
     results = []
     for d in args.results:
         f = os.path.join(d, "benchmark.json")
-        if not os.path.isfile(f):
-            print(f"graspfactory: error: benchmark-table: no benchmark.json in {d}", file=sys.stderr)
+        try:
+            with open(f) as fh:
+                results.append(json.load(fh))
+        except (OSError, ValueError) as e:
+            print(f"graspfactory: error: benchmark-table: {f}: {e.__class__.__name__}: {e}", file=sys.stderr)
             return EXIT_ERROR
-        results.append(json.loads(open(f).read()))
-    if args.labels and len(args.labels) != len(results):
-        print(f"graspfactory: error: benchmark-table: {len(args.labels)} labels for {len(results)} folders",
-              file=sys.stderr)
+    try:
+        text = markdown(results, args.labels)
+    except ValueError as e:
+        print(f"graspfactory: error: benchmark-table: {e}", file=sys.stderr)
         return EXIT_ERROR
-    text = markdown(results, args.labels)
     if args.out:
         write_atomic(args.out, text)
     else:

@@ -10,7 +10,7 @@ rule train:
     output:
         directory("results/benchmark/{gripper}/model"),
     params:
-        seeds=" ".join(str(s) for s in BENCHMARK["seeds"]),
+        seeds=BENCHMARK_SEEDS,
         steps=BENCHMARK["train_steps"],
         version=GF_VERSION,
     threads: 1
@@ -39,7 +39,7 @@ rule benchmark:
         generator=benchmark_generator,
         split=BENCHMARK["split"],
         grasps=BENCHMARK["grasps"],
-        seeds=" ".join(str(s) for s in BENCHMARK["seeds"]),
+        seeds=BENCHMARK_SEEDS,
         version=GF_VERSION,
     threads: 2
     log:

@@ -44,6 +44,7 @@ def gripper_spec(wildcards):
 # The benchmark (rules/benchmark.smk): config["benchmark"], the baselines to score, their generators
 BENCHMARK = config["benchmark"]
 BASELINES = list(BENCHMARK["baselines"])
+BENCHMARK_SEEDS = " ".join(str(s) for s in BENCHMARK["seeds"])
 #: each baseline's generator: an entry point of the package, or the trained model's
 BASELINE_ENTRY = {"prior": "graspfactory.benchmark.baselines:prior",
                   "retrieval": "graspfactory.benchmark.baselines:retrieval"}

@@ -39,7 +39,7 @@ def markdown(results: list[dict], names: list[str] | None = None) -> str:
     first = results[0]
     names = list(names) if names else [_name(r) for r in results]
     if len(names) != len(results):
-        raise ValueError(f"{len(names)} names for {len(results)} benchmarks")
+        raise ValueError(f"{len(names)} labels for {len(results)} benchmarks")
     several = len(results) > 1
     seeds = [str(s) for s in first["seeds"]]
     objects = list(dict.fromkeys(o for r in results for o in r["objects"]))

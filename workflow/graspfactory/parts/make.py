@@ -18,6 +18,7 @@ from __future__ import annotations
 import csv
 import functools
 import hashlib
+import io
 import json
 import os
 from dataclasses import asdict, dataclass
@@ -27,7 +28,7 @@ from typing import Any
 import trimesh
 
 from .. import seeds
-from ..store import partial_path, write_atomic
+from ..store import write_atomic
 from . import VARIANTS
 from .csg import stl_bytes
 from .families import FAMILIES, GRIP_MAX_MM, MAX_EXTENT_MM, MIN_EXTENT_MM, snap
@@ -150,17 +151,14 @@ def make_parts(out: str | os.PathLike, per_family: int, seed: int, families: lis
         write_atomic(path, p.stl)
         rows.append((p.object_id, f"{p.family}/{p.object_id}.stl", hashlib.sha256(p.stl).hexdigest(), "mm", source,
                      LICENSE, p.family, p.group))
-    tmp = partial_path(out / "manifest.tsv")
-    with open(tmp, "w", newline="") as f:
-        w = csv.writer(f, delimiter="\t", lineterminator="\n")
-        w.writerow(MANIFEST_HEADER)
-        w.writerows(rows)
-    os.replace(tmp, out / "manifest.tsv")
+    table = io.StringIO()
+    w = csv.writer(table, delimiter="\t", lineterminator="\n")
+    w.writerow(MANIFEST_HEADER)
+    w.writerows(rows)
+    write_atomic(out / "manifest.tsv", table.getvalue())
     record = {"seed": seed, "per_family": per_family, "variants": variants,
               "parts": [{"object_id": p.object_id, "group": p.group, "family": p.family, "design": p.design,
                          "variant": p.variant, "values": p.values, "dims": asdict(p.dims),
                          "extents_mm": [round(float(e), 3) for e in p.mesh.extents]} for p in parts]}
     write_atomic(out / "parts.json", (json.dumps(record, indent=1, sort_keys=True) + "\n").encode())
     return parts
-
-

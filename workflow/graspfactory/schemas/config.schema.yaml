@@ -789,6 +789,7 @@ properties:
         type: array
         items: {type: integer}
         minItems: 2
+        uniqueItems: true
         default: [0, 1]
         x-unit: "-"
         x-source: "the paper's simulation table: two rounds"
