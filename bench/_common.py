@@ -120,15 +120,17 @@ def _git(*a: str) -> str:
 
 
 def stamp(command: str, smoke: bool = False) -> dict:
-    """What measured a result: commit, dirty (tracked files differ from it), machine, cores, UTC
-    date, the command, and whether it was a smoke run."""
+    """What measured a result: commit, dirty (tracked files other than the results in
+    bench/results/ differ from it: a bench run after another in the same checkout has rewritten
+    those, which measure nothing), machine, cores, UTC date, the command, and whether it was a
+    smoke run."""
     try:
         usable = len(os.sched_getaffinity(0))
     except AttributeError:  # not Linux
         usable = os.cpu_count()
     return {
         "commit": _git("rev-parse", "HEAD") or None,
-        "dirty": bool(_git("status", "--porcelain", "--untracked-files=no")),
+        "dirty": bool(_git("status", "--porcelain", "--untracked-files=no", "--", ".", ":(exclude)bench/results")),
         "machine": {"processor": platform.processor() or platform.machine(), "system": platform.system(),
                     "python": platform.python_version(), "cpus": os.cpu_count()},
         "cores": usable,
