@@ -305,10 +305,10 @@ def smoke_overrides(raw: dict) -> dict:
 def write_if_changed(path: Path, data: bytes) -> None:
     """``data`` into ``path`` atomically, unless the file already holds it (its time then stays,
     so the smoke cache keyed on it is not rebuilt)."""
+    from graspfactory.store import write_atomic
+
     if not path.exists() or path.read_bytes() != data:
-        tmp = path.with_name(path.name + ".tmp")
-        tmp.write_bytes(data)
-        os.replace(tmp, path)
+        write_atomic(path, data)
 
 
 def smoke_box_manifest() -> Path:

@@ -19,6 +19,7 @@ from ..errors import InputError
 from ..grippers import Gripper
 from .metrics import collides
 
+
 def _free_draw(batches, n: int, rng: np.random.Generator, mesh, gripper: Gripper, collide: dict,
                in_order: bool = False) -> tuple[np.ndarray, np.ndarray]:
     """``n`` grasps drawn at random (without replacement; all of them where fewer are kept) among

@@ -246,8 +246,6 @@ def write_npz(path: Path, arrays: dict[str, np.ndarray]) -> Path:
     return path
 
 
-
-
 def _rel(path: Path, out: Path) -> str:
     try:
         return Path(path).relative_to(out).as_posix()

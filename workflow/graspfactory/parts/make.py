@@ -147,7 +147,6 @@ def make_parts(out: str | os.PathLike, per_family: int, seed: int, families: lis
     rows = []
     for p in parts:
         path = out / p.family / f"{p.object_id}.stl"
-        path.parent.mkdir(parents=True, exist_ok=True)
         write_atomic(path, p.stl)
         rows.append((p.object_id, f"{p.family}/{p.object_id}.stl", hashlib.sha256(p.stl).hexdigest(), "mm", source,
                      LICENSE, p.family, p.group))
