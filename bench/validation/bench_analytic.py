@@ -33,6 +33,17 @@ and frictions, and on the box two grip forces. Predicted: success where the elli
 part is "held still" when it succeeds and turns less than ``--turn`` rad in the hand; the label
 itself (success) is compared too.
 
+**Hammer grid** (the issue's case of a heavy part held off its centre of mass): YCB's hammer
+(048, 0.665 kg, ``graspa.YCB_MASS_KG``) as a uniform 40 cm bar of its handle's section, held where
+GRASPA's real Panda executions held the hammer's handle: each grasp of
+``../shared/validation/graspa`` on the hammer whose closing axis lies across the handle (more than
+60 degrees from the mesh's long axis), its tool centre point's distance from the mesh's centre of
+mass along that axis (``hammer_arms``). Two sections: a box of the handle's 33 x 26 mm (a face
+contact, the overlap of the pad and the bar's face) and a round handle of 30 mm (a line contact
+across the pad's width, ``k = w / 4``); three frictions about the config's. Predicted: held still
+where the ellipse holds. The real robot's outcome at each distance is kept beside the case (its
+hammer is not a uniform bar, and its handle is neither section: evidence, not a prediction).
+
 Monotonicity: along each axis of each grid (more mass, less friction, less grip force, a longer
 lever arm), a grasp that fails never succeeds at the next harder step.
 
@@ -40,13 +51,14 @@ All cases of one part run in one call of the engine, each a trial of the part's 
 (``run_cases``): SAPIEN gives each its own scene (``--workers`` processes), ``mujoco`` and ``mjx``
 run them as the worlds of one model, so MJX compiles once per part and batch.
 
-    python bench/bench_analytic.py [--grippers franka_panda robotiq_2f85] [--turn 0.05] [--engine mujoco]
-        [--workers 2]
+    python bench/validation/bench_analytic.py [--grippers franka_panda robotiq_2f85] [--turn 0.05]
+        [--engine mujoco] [--workers 2] [--grids linear rotation hammer] [--graspa DIR]
         [--config my.yaml --grids rotation --name analytic_patch]   # e.g. a torsional patch
 
 ``--smoke`` (seconds, what the tests run): the Panda alone (``SMOKE``; explicit options still
 win) on the grids ``SMOKE_GRID`` (the box at two masses and two frictions, the long box at two
-lever arms), through the same cases, limits and checks.
+lever arms, the hammer's bar at its nearest and farthest GRASPA distance at one friction), through
+the same cases, limits and checks.
 """
 
 from __future__ import annotations
@@ -66,6 +78,7 @@ from _common import parse, table, write_json  # noqa: E402
 
 from graspfactory.config import load_config  # noqa: E402
 from graspfactory.grippers import load_gripper  # noqa: E402
+from graspfactory.dataset.graspa import YCB_MASS_KG, mesh_path, read_graspa  # noqa: E402
 from graspfactory.physics.stages import evaluate_grasps  # noqa: E402
 from graspfactory.physics.protocol import ObjectModel  # noqa: E402
 from graspfactory.physics.protocol import squeeze_force  # noqa: E402
@@ -81,10 +94,19 @@ BAND = 1.25  # ellipse value within [1 / BAND, BAND]: at the limit, not counted 
 #: frictions and grip-force scales (the box's; the other shapes at 1), and the rotation grid's
 #: lever arms (m), masses (kg) and frictions
 GRID = {"shapes": None, "masses": MASSES, "frictions": FRICTIONS, "grip_scales": GRIP_SCALES,
-        "arms": (0.0, 0.01, 0.02, 0.04, 0.06), "rotation_masses": (0.2, 0.5, 1.0), "rotation_frictions": (0.3, 0.6, 1.0)}
+        "arms": (0.0, 0.01, 0.02, 0.04, 0.06), "rotation_masses": (0.2, 0.5, 1.0), "rotation_frictions": (0.3, 0.6, 1.0),
+        "hammer_sections": ("bar", "round"), "hammer_arms": "all", "hammer_frictions": (0.3, 0.5, 0.8)}
 #: --smoke's grids: the easiest and hardest corners, so that both labels and both predictions occur
 SMOKE_GRID = {"shapes": ["box"], "masses": (0.1, 4.0), "frictions": (0.05, 0.8), "grip_scales": (1.0,),
-              "arms": (0.0, 0.06), "rotation_masses": (1.0,), "rotation_frictions": (0.3,)}
+              "arms": (0.0, 0.06), "rotation_masses": (1.0,), "rotation_frictions": (0.3,),
+              "hammer_sections": ("bar",), "hammer_arms": "ends", "hammer_frictions": (0.5,)}
+#: the hammer grid's part: YCB's hammer's mass on a uniform bar along y, long enough that the
+#: farthest GRASPA grasp (181 mm from the centre of mass) has the pad on the bar; its sections
+#: measured on GRASPA's hammer mesh (the handle, 50-180 mm from the centre of mass: 32-36 mm across
+#: the closing axis, 25-30 mm along the approach)
+HAMMER_LENGTH = 0.40
+HAMMER_SECTIONS = {"bar": (0.033, 0.026), "round": (0.030, 0.030)}  # m: across the closing axis (x), along the approach (z)
+DEFAULT_GRASPA = REPO.parent / "shared" / "validation" / "graspa"
 #: what --smoke changes in the options (explicit options still win)
 SMOKE = {"grippers": ["franka_panda"]}
 
@@ -153,18 +175,58 @@ def limit_surface(motion: dict, mass: float, r: float, inertia: float, f_max: fl
     return float(np.max(np.hypot(mass * motion["A"] / f_max, tau / t_max)))
 
 
-def twist_lever(gripper, contact: str) -> float:
+def twist_lever(gripper, contact: str, height: float | None = None) -> float:
     """Mean distance (m) of a uniformly pressed contact from its centre: the pad's rectangle on a
-    flat face (``"face"``), a line along the pad's length on a cylinder or an edge (``"line"``)."""
+    flat face (``"face"``; where the part's face is ``height`` along the approach and shorter than
+    the pad, their overlap), a line along the pad's length on a cylinder or an edge (``"line"``),
+    a line across the pad's width on a bar lying across it (``"line_across"``)."""
     w, length = gripper.spec["pad"]["width"], gripper.spec["pad"]["length"]
     if contact == "line":
         return length / 4
+    if contact == "line_across":
+        return w / 4
+    if height is not None:
+        length = min(length, height)
     u = (np.arange(200) + 0.5) / 200 - 0.5
     y, z = np.meshgrid(u * w, u * length)
     return float(np.mean(np.hypot(y, z)))
 
 
 CONTACT = {"box": "face", "cylinder": "line", "hex_flats": "face", "hex_corners": "line", "long_box": "face"}
+
+
+def hammer_arms(root: Path) -> list[dict]:
+    """GRASPA's real Panda grasps of the hammer across its handle (closing axis more than 60
+    degrees from the mesh's long axis), nearest first: each one's tool centre point's distance
+    (m) from the mesh's centre of mass along that axis, and whether the real robot lifted it."""
+    root = Path(root)
+    if not (root / "runs").is_dir():
+        raise SystemExit(f"bench_analytic: the hammer grid reads GRASPA's executions, and {root / 'runs'} "
+                         "is not there (--graspa DIR, or --grids linear rotation)")
+    g = read_graspa(root)
+    mesh = trimesh.load(mesh_path(root, "hammer"), force="mesh")
+    centre = mesh.center_mass
+    axis = np.linalg.eigh(np.cov((mesh.vertices - centre).T))[1][:, -1]
+    panda = load_gripper(REPO / "data" / "grippers" / "franka_panda")
+    out = []
+    for i in np.flatnonzero(g.object_name == "hammer"):
+        T = g.object_from_gripper[i]
+        if abs(T[:3, 0] @ axis) > np.cos(np.deg2rad(60)):
+            continue  # closing along the handle (the head's thickness), not across it
+        tcp = T[:3, 3] + T[:3, 2] * float(panda.tcp_z(panda.max_width))
+        out.append({"arm": float(abs((tcp - centre) @ axis)), "lifted": bool(g.grasped[i]),
+                    "planner": str(g.planner[i]), "layout": int(g.layout[i]), "grasp": str(g.grasp_name[i])})
+    return sorted(out, key=lambda x: x["arm"])
+
+
+def hammer_part(section: str) -> trimesh.Trimesh:
+    """The hammer grid's bar, its long axis along y, centred on its centre of mass."""
+    across, along = HAMMER_SECTIONS[section]
+    if section == "bar":
+        return trimesh.creation.box((across, HAMMER_LENGTH, along))
+    bar = trimesh.creation.cylinder(radius=across / 2, height=HAMMER_LENGTH, sections=64)
+    bar.apply_transform(trimesh.transformations.rotation_matrix(np.pi / 2, [1, 0, 0]))  # axis along y
+    return bar
 
 
 def inertia_about_closing_axis(mesh: trimesh.Trimesh, mass: float) -> float:
@@ -219,7 +281,9 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--grippers", nargs="+", default=["franka_panda", "robotiq_2f85"])
     ap.add_argument("--turn", type=float, default=0.05, help="rad of turn in the hand that is no longer 'still'")
     ap.add_argument("--config", help="config file (its evaluate section), e.g. to set patch_radius or pcm")
-    ap.add_argument("--grids", nargs="+", default=["linear", "rotation"], choices=["linear", "rotation"])
+    ap.add_argument("--grids", nargs="+", default=["linear", "rotation", "hammer"],
+                    choices=["linear", "rotation", "hammer"])
+    ap.add_argument("--graspa", default=str(DEFAULT_GRASPA), help="GRASPA's folder (the hammer grid's distances)")
     ap.add_argument("--engine", default=None, choices=["sapien", "mujoco", "mjx"], help="evaluate.engine (default: the config's)")
     ap.add_argument("--workers", type=int, default=1, help="SAPIEN's processes (the labels do not depend on them)")
     ap.add_argument("--name", default="analytic", help="bench/results/NAME.json")
@@ -231,6 +295,14 @@ def main(argv: list[str] | None = None) -> int:
     if args.engine:
         params["engine"] = args.engine
     result = {"params": params, "turn_threshold_rad": args.turn, "band": BAND, "grippers": {}}
+    real = []
+    if "hammer" in args.grids:
+        real = hammer_arms(Path(args.graspa))
+        if grids["hammer_arms"] == "ends":
+            real = [real[0], real[-1]]
+        result["hammer"] = {"mass_kg": YCB_MASS_KG["hammer"], "length_m": HAMMER_LENGTH,
+                            "sections_m": {k: list(v) for k, v in HAMMER_SECTIONS.items()
+                                           if k in grids["hammer_sections"]}, "graspa": real}
     for gname in args.grippers:
         gripper = load_gripper(REPO / "data" / "grippers" / gname)
         protocol = protocol_for(params, gripper)
@@ -269,6 +341,26 @@ def main(argv: list[str] | None = None) -> int:
                              "clear": bool(limit < 1 / BAND or limit > BAND), "success": bool(o.success),
                              "still": still, "failure": o.failure, "turn_rad": o.slip_rotation})
         print(f"  {gname} rotation: done", file=sys.stderr)
+        hammer = []
+        mass = YCB_MASS_KG["hammer"]
+        for section in (grids["hammer_sections"] if real else ()):
+            bar = hammer_part(section)
+            width = HAMMER_SECTIONS[section][0]
+            k = (twist_lever(gripper, "face", height=HAMMER_SECTIONS[section][1]) if section == "bar"
+                 else twist_lever(gripper, "line_across"))
+            grid = list(itertools.product(real, grids["hammer_frictions"]))
+            outcomes = run_cases(gripper, params, bar, width, [(mass, mu, 1.0, x["arm"]) for x, mu in grid], args.workers)
+            n = squeeze_force(gripper, width, min(width + open_clear, gripper.max_width))
+            for (x, mu), o in zip(grid, outcomes):
+                limit = limit_surface(motion, mass, x["arm"], inertia_about_closing_axis(bar, mass), 2 * mu * n,
+                                      2 * mu * n * k)
+                hammer.append({"shape": "hammer_" + section, "lever_arm": x["arm"], "friction": mu, "squeeze_n": n,
+                               "twist_lever_m": k, "limit_surface": limit, "predicted": bool(limit <= 1.0),
+                               "clear": bool(limit < 1 / BAND or limit > BAND), "success": bool(o.success),
+                               "still": bool(o.success and o.slip_rotation < args.turn), "failure": o.failure,
+                               "turn_rad": o.slip_rotation, "real_lifted": x["lifted"]})
+        if real:
+            print(f"  {gname} hammer: done", file=sys.stderr)
 
         def agreement(rows, key):
             if not rows:
@@ -287,16 +379,21 @@ def main(argv: list[str] | None = None) -> int:
             "twist_lever_m": {c: twist_lever(gripper, c) for c in ("face", "line")},
             "linear": agreement(linear, "success"), "linear_by_shape": by_shape,
             "rotation_label": agreement(rotation, "success"), "rotation_still": agreement(rotation, "still"),
+            "hammer_label": agreement(hammer, "success"), "hammer_still": agreement(hammer, "still"),
+            "hammer_still_by_section": {s: agreement([x for x in hammer if x["shape"] == "hammer_" + s], "still")
+                                        for s in grids["hammer_sections"] if real},
             "monotonicity_violations": {
                 "linear": monotone_violations(linear, {"mass": True, "friction": False, "grip_scale": False}, "success"),
                 "rotation": monotone_violations(rotation, {"lever_arm": True, "mass": True, "friction": False}, "success"),
                 "rotation_still": monotone_violations(rotation, {"lever_arm": True, "mass": True, "friction": False},
-                                                      "still")},
+                                                      "still"),
+                "hammer_still": monotone_violations(hammer, {"lever_arm": True, "friction": False}, "still")},
         }
-        result["grippers"][gname] = {"summary": summary, "linear": linear, "rotation": rotation}
+        result["grippers"][gname] = {"summary": summary, "linear": linear, "rotation": rotation, "hammer": hammer}
         rows = [{"grid": "linear " + s, **{k: v for k, v in a.items()}} for s, a in by_shape.items() if a["cases"]]
         rows += [{"grid": "linear (all)", **summary["linear"]}, {"grid": "rotation: label", **summary["rotation_label"]},
                  {"grid": "rotation: held still", **summary["rotation_still"]}]
+        rows += [{"grid": f"hammer {s}: held still", **a} for s, a in summary["hammer_still_by_section"].items()]
         print(f"\n{gname}: pads carry up to {motion['A'].max():.2f} m/s^2 per kg (by phase: "
               + ", ".join(f"{k}: {v:.1f}" for k, v in per_phase.items())
               + f"), the hand turns at up to {np.abs(motion['alpha']).max():.1f} rad/s^2 about the closing axis; "
@@ -308,6 +405,10 @@ def main(argv: list[str] | None = None) -> int:
         print(table([{k: (round(v, 4) if isinstance(v, float) else v) for k, v in x.items() if k != "shape"}
                      for x in rotation], ["lever_arm", "mass", "friction", "limit_surface", "success", "still",
                                          "turn_rad", "failure"]))
+        if hammer:
+            print(table([{k: (round(v, 4) if isinstance(v, float) else v) for k, v in x.items()} for x in hammer],
+                        ["shape", "lever_arm", "friction", "limit_surface", "predicted", "success", "still", "turn_rad",
+                         "failure", "real_lifted"]))
     path = write_json(args.name, result, args)
     print(f"\nwrote {path}")
     return 0

@@ -45,11 +45,14 @@ def test_mesh(tmp_path):
     assert d["repeat"] == 1 and d["compare_rev"] is None
 
 
+@pytest.mark.validation
 def test_analytic(tmp_path):
-    """The Panda on the box's four corner cases and the long box at two lever arms: each case's
-    limit-surface value decides its prediction, the clear cases agree with it, and none of the
-    grids breaks monotonicity. (Analytic parts: no external data.)"""
-    d = run_bench("validation/bench_analytic.py", [], tmp_path)
+    """The Panda on the box's four corner cases, the long box at two lever arms and the hammer's
+    bar at two of GRASPA's distances: each case's limit-surface value decides its prediction, the
+    clear cases agree with it, and none of the grids breaks monotonicity. (Analytic parts; the
+    hammer's distances from GRASPA's executions.)"""
+    root = require_validation("graspa")
+    d = run_bench("validation/bench_analytic.py", ["--graspa", str(root)], tmp_path)
     assert list(d["grippers"]) == ["franka_panda"] and d["band"] == 1.25 and d["turn_threshold_rad"] == 0.05
     g = d["grippers"]["franka_panda"]
     linear, rotation, s = g["linear"], g["rotation"], g["summary"]
@@ -72,6 +75,16 @@ def test_analytic(tmp_path):
     assert all(v == [] for v in s["monotonicity_violations"].values())
     assert s["load_across_per_kg_m_s2"] > 9.81 * 0.9 and s["alpha_max_rad_s2"] > 0
     assert 0 < s["twist_lever_m"]["line"] < s["twist_lever_m"]["face"]
+    # the hammer's bar at GRASPA's nearest and farthest grasp across its handle (from the real
+    # executions in ../shared): YCB's mass, the bar's face overlap as the lever, the real outcome kept
+    h, hammer = d["hammer"], g["hammer"]
+    assert h["mass_kg"] == 0.665 and list(h["sections_m"]) == ["bar"] and len(h["graspa"]) == 2
+    assert 0.03 < h["graspa"][0]["arm"] < h["graspa"][1]["arm"] < h["length_m"] / 2
+    assert [(r["lever_arm"], r["real_lifted"]) for r in hammer] == [(x["arm"], x["lifted"]) for x in h["graspa"]]
+    assert all(r["shape"] == "hammer_bar" and r["friction"] == 0.5 and r["twist_lever_m"] == s["twist_lever_m"]["face"]
+               for r in hammer)
+    assert hammer[0]["limit_surface"] < hammer[1]["limit_surface"]  # a longer arm asks more of the pads
+    assert s["hammer_still"]["cases"] == 2 and list(s["hammer_still_by_section"]) == ["bar"]
 
 
 @pytest.mark.validation
