@@ -402,9 +402,10 @@ def main(argv: list[str] | None = None) -> int:
                            "dropped_but_predicted_to_hold"]))
         for k, v in summary["monotonicity_violations"].items():
             print(f"monotonicity violations ({k}): {len(v)}")
-        print(table([{k: (round(v, 4) if isinstance(v, float) else v) for k, v in x.items() if k != "shape"}
-                     for x in rotation], ["lever_arm", "mass", "friction", "limit_surface", "success", "still",
-                                         "turn_rad", "failure"]))
+        if rotation:
+            print(table([{k: (round(v, 4) if isinstance(v, float) else v) for k, v in x.items() if k != "shape"}
+                         for x in rotation], ["lever_arm", "mass", "friction", "limit_surface", "success", "still",
+                                             "turn_rad", "failure"]))
         if hammer:
             print(table([{k: (round(v, 4) if isinstance(v, float) else v) for k, v in x.items()} for x in hammer],
                         ["shape", "lever_arm", "friction", "limit_surface", "predicted", "success", "still", "turn_rad",
