@@ -30,6 +30,8 @@ import os
 import sys
 from pathlib import Path
 
+import numpy as np
+
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 from _common import (OUT, REPO, parse, read_benchmarks, repo_config, run_workflow, smoke_overrides,  # noqa: E402
                      table, write_json)
@@ -82,7 +84,8 @@ def summarise(work: Path, grippers: list[str]) -> dict:
                   "failures": failures, "split": s["split"],
                   # the hands' approach: the trials that stopped short of their pose, and the
                   # collision-free candidates collide dropped as unreachable along their approach
-                  "approach": s.get("approach"), "dropped_on_approach": _dropped_on_approach(work, g)}
+                  "approach": s.get("approach"), "trial_stops": trial_stops(work, g),
+                  "dropped_on_approach": _dropped_on_approach(work, g)}
         for r in csv.DictReader((stats / "objects.tsv").open(), delimiter="\t"):
             if r["status"] != "ok":
                 continue
@@ -92,6 +95,35 @@ def summarise(work: Path, grippers: list[str]) -> dict:
                          "nominal_success_rate": _float(r["nominal_success_rate"]),
                          "mean_p": _float(r["mean_success_probability"])})
     return {"grippers": out, "rows": rows}
+
+
+#: the histogram's bin edges (mm) for the trials' stop distances (the last bin open above)
+STOP_BINS_MM = (0.0, 1.0, 2.0, 5.0, 10.0, 20.0, 50.0)
+
+
+def trial_stops(work: Path, gripper: str) -> dict | None:
+    """How far short of their pose the evaluated trials' hands stopped on their way in (each
+    object's ``eval.zarr``, ``trial_approach_stop``): how many of how many trials stopped, their
+    quantiles (mm) and a histogram over ``STOP_BINS_MM``; None where a store predates the approach."""
+    from graspfactory.store import read_arrays, read_meta
+
+    stops = []
+    for store in sorted((work / "results" / "grasps" / gripper).glob("*/eval.zarr")):
+        if read_meta(store)["status"] != "ok":
+            continue
+        a = read_arrays(store, ["trial_approach_stop"]) if (store / "trial_approach_stop").exists() else None
+        if a is None:
+            return None
+        stops.append(np.asarray(a["trial_approach_stop"], np.float64).reshape(-1))
+    x = 1e3 * np.concatenate(stops) if stops else np.zeros(0)
+    hit = x[x > 0]
+    counts = np.histogram(hit, bins=list(STOP_BINS_MM) + [np.inf])[0] if len(hit) else np.zeros(len(STOP_BINS_MM), int)
+    labels = [f"{a:g}-{b:g} mm" for a, b in zip(STOP_BINS_MM, STOP_BINS_MM[1:])] + [f"over {STOP_BINS_MM[-1]:g} mm"]
+    q = np.quantile(hit, [0.5, 0.9, 1.0]) if len(hit) else [None] * 3
+    return {"trials": int(len(x)), "stopped": int(len(hit)), "stopped_rate": float(len(hit) / len(x)) if len(x) else None,
+            "median_mm": None if q[0] is None else float(q[0]), "p90_mm": None if q[1] is None else float(q[1]),
+            "max_mm": None if q[2] is None else float(q[2]),
+            "histogram_mm": {k: int(c) for k, c in zip(labels, counts)}}
 
 
 def _dropped_on_approach(work: Path, gripper: str) -> int | None:

@@ -25,6 +25,12 @@ def test_default_run(tmp_path):
     assert 0 <= a["nominal_stopped"] <= 3
     assert (a["nominal_stop_mm"] is None) == (a["nominal_stopped"] == 0)
     assert 0 <= s["dropped_on_approach"] <= s["candidates"] - s["collision_free"]
+    t = s["trial_stops"]  # the same trials read from the eval stores: their stop distances
+    assert (t["trials"], t["stopped"]) == (a["trials"], a["trials_stopped"])
+    assert sum(t["histogram_mm"].values()) == t["stopped"] and len(t["histogram_mm"]) == 7
+    assert (t["median_mm"] is None) == (t["stopped"] == 0)
+    if t["stopped"]:
+        assert 0 < t["median_mm"] <= t["p90_mm"] <= t["max_mm"]
     assert d["benchmark"] == []  # the default config scores no baseline
     (row,) = d["rows"]
     assert row["object"] == "kingpin_nut" and row["gripper"] == g and row["evaluated"] == 3
