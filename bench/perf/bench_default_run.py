@@ -27,7 +27,9 @@ import argparse
 import csv
 import json
 import os
+import re
 import sys
+from datetime import datetime
 from pathlib import Path
 
 import numpy as np
@@ -160,6 +162,37 @@ def benchmark_summary(work: Path, grippers: list[str], baselines: list[str]) -> 
     return rows
 
 
+def training_summary(work: Path, grippers: list[str], baselines: list[str]) -> list[dict]:
+    """The learned baseline's training runs, where the config trained it
+    (results/benchmark/<gripper>/model/train.json): one row per gripper and seed."""
+    if "learned" not in baselines:
+        return []
+    rows = []
+    for g in grippers:
+        rec = json.loads((work / "results" / "benchmark" / g / "model" / "train.json").read_text())
+        for r in rec["runs"]:
+            rows.append({"gripper": g, "seed": r["seed"], "steps": r["steps"], "seconds": r["seconds"],
+                         "final_loss": r["final_loss"], "checkpoint_bytes": r["checkpoint_bytes"],
+                         "train_objects": r["train_objects"], "threads": rec["threads"]})
+    return rows
+
+
+#: a Snakemake log's job lines start with their time, e.g. ``[Thu Dec 24 15:45:10 2026]``
+_LOG_TIME = re.compile(r"^\[(\w{3} \w{3} +\d+ \d\d:\d\d:\d\d \d{4})\]$", re.M)
+
+
+def log_wall_s(work: Path) -> float | None:
+    """A run made outside this bench (``--reuse``): the wall time of its Snakemake invocations,
+    each log's first to last job time (.snakemake/log/), summed; None without logs."""
+    total, any_log = 0.0, False
+    for log in sorted((work / ".snakemake" / "log").glob("*.snakemake.log")):
+        times = [datetime.strptime(t, "%a %b %d %H:%M:%S %Y") for t in _LOG_TIME.findall(log.read_text())]
+        if len(times) >= 2:
+            total += (times[-1] - times[0]).total_seconds()
+            any_log = True
+    return total if any_log else None
+
+
 def rule_seconds(work: Path) -> dict[str, float]:
     """Snakemake's benchmark seconds (wall, per job) summed per rule."""
     jobs = read_benchmarks(work / "results")
@@ -188,7 +221,9 @@ def main(argv: list[str] | None = None) -> None:
     payload = {"config": os.path.relpath(Path(args.config).resolve(), REPO), "objects": len(
         {r["object"] for r in summary["rows"]}), "cores": args.cores, "reused": args.reuse,
         "wall_s": None if wall is None else round(wall, 1), "rule_seconds": rule_seconds(work), **summary,
-        "benchmark": benchmark_summary(work, cfg["grippers"], baselines)}
+        "benchmark": benchmark_summary(work, cfg["grippers"], baselines),
+        "training": training_summary(work, cfg["grippers"], baselines),
+        "log_wall_s": log_wall_s(work) if args.reuse else None}
     cols = ["objects", "evaluated", "successes", "success_rate", "nominal_success_rate", "mean_p"]
     print(table([dict(v, gripper=g) for g, v in summary["grippers"].items()], ["gripper", *cols]))
     for g, v in summary["grippers"].items():
@@ -196,7 +231,10 @@ def main(argv: list[str] | None = None) -> None:
     if payload["benchmark"]:
         print(table(payload["benchmark"], ["gripper", "baseline", "objects", "success_rate", "collision_rate", "coverage",
                                            "emd"]))
-    print(f"wall {payload['wall_s']} s on {args.cores} cores")
+    if payload["training"]:
+        print(table(payload["training"], ["gripper", "seed", "steps", "seconds", "final_loss", "checkpoint_bytes"]))
+    print(f"wall {payload['wall_s']} s on {args.cores} cores"
+          + (f" (its Snakemake logs span {payload['log_wall_s']:.0f} s)" if payload["log_wall_s"] else ""))
     print("json:", write_json(args.name, payload, args))
 
 

@@ -31,7 +31,8 @@ def test_default_run(tmp_path):
     assert (t["median_mm"] is None) == (t["stopped"] == 0)
     if t["stopped"]:
         assert 0 < t["median_mm"] <= t["p90_mm"] <= t["max_mm"]
-    assert d["benchmark"] == []  # the default config scores no baseline
+    assert d["benchmark"] == [] and d["training"] == []  # the default config scores no baseline
+    assert d["log_wall_s"] is None  # a run the bench timed itself
     (row,) = d["rows"]
     assert row["object"] == "kingpin_nut" and row["gripper"] == g and row["evaluated"] == 3
     for rule in ("import_object", "repair", "sample", "collide", "cluster", "evaluate", "merge", "stats"):
@@ -41,3 +42,23 @@ def test_default_run(tmp_path):
     # --reuse summarises the same run without running it
     again = run_bench("perf/bench_default_run.py", ["--work", str(tmp_path / "work"), "--reuse"], tmp_path / "again")
     assert again["wall_s"] is None and again["grippers"] == d["grippers"] and again["rows"] == d["rows"]
+
+
+def test_a_reused_runs_wall_is_its_snakemake_logs_spans(tmp_path):
+    """--reuse on a run made elsewhere: its wall time is each Snakemake log's first to last job
+    time, summed over the invocations (a run resumed once has two logs)."""
+    import importlib.util
+
+    from conftest import REPO
+
+    spec = importlib.util.spec_from_file_location("bench_default_run_logs", REPO / "bench" / "perf" / "bench_default_run.py")
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    logs = tmp_path / ".snakemake" / "log"
+    assert module.log_wall_s(tmp_path) is None
+    logs.mkdir(parents=True)
+    (logs / "a.snakemake.log").write_text("Building DAG of jobs...\n[Thu Dec 24 15:44:51 2026]\nrule x:\n"
+                                          "[Thu Dec 24 15:46:21 2026]\nFinished job 1.\n")
+    (logs / "b.snakemake.log").write_text("[Thu Dec 24 23:59:50 2026]\nrule y:\n[Fri Dec 25 00:00:20 2026]\n")
+    (logs / "c.snakemake.log").write_text("Nothing to be done.\n")
+    assert module.log_wall_s(tmp_path) == 90 + 30
