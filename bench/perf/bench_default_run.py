@@ -234,7 +234,7 @@ def main(argv: list[str] | None = None) -> None:
     if payload["training"]:
         print(table(payload["training"], ["gripper", "seed", "steps", "seconds", "final_loss", "checkpoint_bytes"]))
     print(f"wall {payload['wall_s']} s on {args.cores} cores"
-          + (f" (its Snakemake logs span {payload['log_wall_s']:.0f} s)" if payload["log_wall_s"] else ""))
+          + (f" (its Snakemake logs span {payload['log_wall_s']:.0f} s)" if payload["log_wall_s"] is not None else ""))
     print("json:", write_json(args.name, payload, args))
 
 

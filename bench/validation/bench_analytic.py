@@ -38,7 +38,8 @@ itself (success) is compared too.
 GRASPA's real Panda executions held the hammer's handle: each grasp of
 ``../shared/validation/graspa`` on the hammer whose closing axis lies across the handle (more than
 60 degrees from the mesh's long axis), its tool centre point's distance from the mesh's centre of
-mass along that axis (``hammer_arms``). Two sections: a box of the handle's 33 x 26 mm (a face
+mass along that axis (``hammer_arms``; the centroid at uniform density: the real hammer's steel head puts its centre
+of mass nearer the head, so its real lever arms were longer). Two sections: a box of the handle's 33 x 26 mm (a face
 contact, the overlap of the pad and the bar's face) and a round handle of 30 mm (a line contact
 across the pad's width, ``k = w / 4``); three frictions about the config's. Predicted: held still
 where the ellipse holds. The real robot's outcome at each distance is kept beside the case (its
@@ -107,6 +108,8 @@ SMOKE_GRID = {"shapes": ["box"], "masses": (0.1, 4.0), "frictions": (0.05, 0.8),
 HAMMER_LENGTH = 0.40
 HAMMER_SECTIONS = {"bar": (0.033, 0.026), "round": (0.030, 0.030)}  # m: across the closing axis (x), along the approach (z)
 DEFAULT_GRASPA = REPO.parent / "shared" / "validation" / "graspa"
+#: the columns of an agreement (``agreement`` in ``main``)
+AGREEMENT = ("cases", "agree", "clear_cases", "agree_clear", "held_but_predicted_to_slip", "dropped_but_predicted_to_hold")
 #: what --smoke changes in the options (explicit options still win)
 SMOKE = {"grippers": ["franka_panda"]}
 
@@ -140,8 +143,9 @@ def grasp(gripper, width: float, r: float) -> np.ndarray:
 
 def hand_motion(gripper, params: dict, protocol: dict, window: float = 0.025) -> dict[str, np.ndarray]:
     """What the held part must follow, per step after closing (see the module docstring): the
-    load per kg across the closing axis ``A`` and along the approach axis ``L_z`` (m/s^2), and
-    the angular acceleration about the closing axis ``alpha`` (rad/s^2), each averaged over
+    load per kg at the tool centre point across the closing axis ``A``, and its parts along the
+    hand's y ``L_y`` and along the approach axis ``L_z`` (m/s^2), the angular velocity ``omega``
+    (rad/s) and acceleration ``alpha`` (rad/s^2) about the closing axis, each averaged over
     ``window`` s (a load that lasts a few milliseconds moves a slipping part by microns)."""
     mesh, width = shapes()["box"]
     o = simulate(part(mesh, 0.2), gripper, grasp(gripper, width, 0.0), width, dict(params, friction=1.0), protocol,
@@ -160,19 +164,26 @@ def hand_motion(gripper, params: dict, protocol: dict, window: float = 0.025) ->
     rel = np.einsum("nij,nkj->nik", rot[1:], rot[:-1])  # R_{k+1} R_k^T
     omega = Rotation.from_matrix(rel).as_rotvec() / dt  # world frame, rad/s
     alpha = smooth(np.diff(omega, axis=0) / dt)
-    x, z = rot[1:-1, :, 0], rot[1:-1, :, 2]
+    omega = smooth(omega[1:])
+    x, y, z = rot[1:-1, :, 0], rot[1:-1, :, 1], rot[1:-1, :, 2]
     load = acc - np.array([0.0, 0.0, -params["gravity"]])
     across = np.linalg.norm(load - np.sum(load * x, axis=1, keepdims=True) * x, axis=1)
     held = tr["phase"][1:-1] >= 1  # gravity on: after closing
-    return {"A": across[held], "L_z": np.sum(load * z, axis=1)[held], "alpha": np.sum(alpha * x, axis=1)[held],
+    return {"A": across[held], "L_y": np.sum(load * y, axis=1)[held], "L_z": np.sum(load * z, axis=1)[held],
+            "omega": np.sum(omega * x, axis=1)[held], "alpha": np.sum(alpha * x, axis=1)[held],
             "phase": tr["phase"][1:-1][held]}
 
 
 def limit_surface(motion: dict, mass: float, r: float, inertia: float, f_max: float, t_max: float) -> float:
-    """max over the motion of sqrt((m A / F_max)^2 + (tau / tau_max)^2): at most 1 when the pads
-    hold the part still."""
+    """max over the motion of sqrt((m A_r / F_max)^2 + (tau / tau_max)^2): at most 1 when the pads
+    hold the part still. The part's centre of mass lies ``r`` from the tool centre point along the
+    hand's -y (``grasp``'s TCP at +r), so as the hand turns about the closing axis it follows the
+    TCP's load plus ``alpha x r`` (``-alpha r`` along z) and the centripetal ``omega^2 r`` (along
+    +y): ``A_r`` is that load's part across the closing axis, and the torque about the closing axis
+    ``tau = I alpha + m (r_vec x load_r)_x = (I + m r^2) alpha - m r L_z``."""
+    a_r = np.hypot(motion["L_y"] + motion["omega"] ** 2 * r, motion["L_z"] - motion["alpha"] * r)
     tau = (inertia + mass * r * r) * motion["alpha"] - mass * r * motion["L_z"]
-    return float(np.max(np.hypot(mass * motion["A"] / f_max, tau / t_max)))
+    return float(np.max(np.hypot(mass * a_r / f_max, tau / t_max)))
 
 
 def twist_lever(gripper, contact: str, height: float | None = None) -> float:
@@ -198,7 +209,8 @@ CONTACT = {"box": "face", "cylinder": "line", "hex_flats": "face", "hex_corners"
 def hammer_arms(root: Path) -> list[dict]:
     """GRASPA's real Panda grasps of the hammer across its handle (closing axis more than 60
     degrees from the mesh's long axis), nearest first: each one's tool centre point's distance
-    (m) from the mesh's centre of mass along that axis, and whether the real robot lifted it."""
+    (m) from the mesh's centroid (its centre of mass at uniform density) along that axis, and
+    whether the real robot lifted it."""
     root = Path(root)
     if not (root / "runs").is_dir():
         raise SystemExit(f"bench_analytic: the hammer grid reads GRASPA's executions, and {root / 'runs'} "
@@ -227,6 +239,18 @@ def hammer_part(section: str) -> trimesh.Trimesh:
     bar = trimesh.creation.cylinder(radius=across / 2, height=HAMMER_LENGTH, sections=64)
     bar.apply_transform(trimesh.transformations.rotation_matrix(np.pi / 2, [1, 0, 0]))  # axis along y
     return bar
+
+
+def hammer_section(rows: list[dict], section: str, agreement) -> dict:
+    """One section's hammer cases: ``agreement`` of "held still" with the prediction, and how many
+    were predicted to hold still, held still, and succeeded (a bar that turns but stays between the
+    pads succeeds), and the least and most it turned (rad)."""
+    x = [r for r in rows if r["shape"] == "hammer_" + section]
+    turns = [r["turn_rad"] for r in x]
+    return {**agreement(x, "still"), "predicted_still": sum(r["predicted"] for r in x), "still": sum(r["still"] for r in x),
+            "successes": sum(r["success"] for r in x), "turned_successes": sum(r["success"] and not r["still"] for r in x),
+            "turned": sum(not r["still"] for r in x),
+            "turn_min_rad": min(turns) if turns else None, "turn_max_rad": max(turns) if turns else None}
 
 
 def inertia_about_closing_axis(mesh: trimesh.Trimesh, mass: float) -> float:
@@ -281,8 +305,8 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--grippers", nargs="+", default=["franka_panda", "robotiq_2f85"])
     ap.add_argument("--turn", type=float, default=0.05, help="rad of turn in the hand that is no longer 'still'")
     ap.add_argument("--config", help="config file (its evaluate section), e.g. to set patch_radius or pcm")
-    ap.add_argument("--grids", nargs="+", default=["linear", "rotation", "hammer"],
-                    choices=["linear", "rotation", "hammer"])
+    ap.add_argument("--grids", nargs="+", default=["linear", "rotation"], choices=["linear", "rotation", "hammer"],
+                    help="hammer: reads GRASPA's executions (--graspa)")
     ap.add_argument("--graspa", default=str(DEFAULT_GRASPA), help="GRASPA's folder (the hammer grid's distances)")
     ap.add_argument("--engine", default=None, choices=["sapien", "mujoco", "mjx"], help="evaluate.engine (default: the config's)")
     ap.add_argument("--workers", type=int, default=1, help="SAPIEN's processes (the labels do not depend on them)")
@@ -298,9 +322,12 @@ def main(argv: list[str] | None = None) -> int:
     real = []
     if "hammer" in args.grids:
         real = hammer_arms(Path(args.graspa))
+        if not real:
+            raise SystemExit(f"bench_analytic: no grasp across the hammer's handle in {args.graspa}")
         if grids["hammer_arms"] == "ends":
-            real = [real[0], real[-1]]
+            real = [real[0], real[-1]] if len(real) > 1 else real
         result["hammer"] = {"mass_kg": YCB_MASS_KG["hammer"], "length_m": HAMMER_LENGTH,
+                            "frictions": list(grids["hammer_frictions"]),
                             "sections_m": {k: list(v) for k, v in HAMMER_SECTIONS.items()
                                            if k in grids["hammer_sections"]}, "graspa": real}
     for gname in args.grippers:
@@ -340,7 +367,8 @@ def main(argv: list[str] | None = None) -> int:
                              "limit_surface": limit, "predicted": bool(limit <= 1.0),
                              "clear": bool(limit < 1 / BAND or limit > BAND), "success": bool(o.success),
                              "still": still, "failure": o.failure, "turn_rad": o.slip_rotation})
-        print(f"  {gname} rotation: done", file=sys.stderr)
+        if grid:
+            print(f"  {gname} rotation: done", file=sys.stderr)
         hammer = []
         mass = YCB_MASS_KG["hammer"]
         for section in (grids["hammer_sections"] if real else ()):
@@ -379,9 +407,8 @@ def main(argv: list[str] | None = None) -> int:
             "twist_lever_m": {c: twist_lever(gripper, c) for c in ("face", "line")},
             "linear": agreement(linear, "success"), "linear_by_shape": by_shape,
             "rotation_label": agreement(rotation, "success"), "rotation_still": agreement(rotation, "still"),
-            "hammer_label": agreement(hammer, "success"), "hammer_still": agreement(hammer, "still"),
-            "hammer_still_by_section": {s: agreement([x for x in hammer if x["shape"] == "hammer_" + s], "still")
-                                        for s in grids["hammer_sections"] if real},
+            "hammer_still": agreement(hammer, "still"),
+            "hammer_still_by_section": {s: hammer_section(hammer, s, agreement) for s in grids["hammer_sections"] if real},
             "monotonicity_violations": {
                 "linear": monotone_violations(linear, {"mass": True, "friction": False, "grip_scale": False}, "success"),
                 "rotation": monotone_violations(rotation, {"lever_arm": True, "mass": True, "friction": False}, "success"),
@@ -393,13 +420,13 @@ def main(argv: list[str] | None = None) -> int:
         rows = [{"grid": "linear " + s, **{k: v for k, v in a.items()}} for s, a in by_shape.items() if a["cases"]]
         rows += [{"grid": "linear (all)", **summary["linear"]}, {"grid": "rotation: label", **summary["rotation_label"]},
                  {"grid": "rotation: held still", **summary["rotation_still"]}]
-        rows += [{"grid": f"hammer {s}: held still", **a} for s, a in summary["hammer_still_by_section"].items()]
+        rows += [{"grid": f"hammer {s}: held still", **{k: a[k] for k in a if k in AGREEMENT}}
+                 for s, a in summary["hammer_still_by_section"].items()]
         print(f"\n{gname}: pads carry up to {motion['A'].max():.2f} m/s^2 per kg (by phase: "
               + ", ".join(f"{k}: {v:.1f}" for k, v in per_phase.items())
               + f"), the hand turns at up to {np.abs(motion['alpha']).max():.1f} rad/s^2 about the closing axis; "
               f"twist lever {twist_lever(gripper, 'face') * 1000:.2f} mm (face), {twist_lever(gripper, 'line') * 1000:.2f} mm (line)")
-        print(table(rows, ["grid", "cases", "agree", "clear_cases", "agree_clear", "held_but_predicted_to_slip",
-                           "dropped_but_predicted_to_hold"]))
+        print(table(rows, ["grid", *AGREEMENT]))
         for k, v in summary["monotonicity_violations"].items():
             print(f"monotonicity violations ({k}): {len(v)}")
         if rotation:

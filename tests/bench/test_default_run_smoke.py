@@ -42,18 +42,39 @@ def test_default_run(tmp_path):
     # --reuse summarises the same run without running it
     again = run_bench("perf/bench_default_run.py", ["--work", str(tmp_path / "work"), "--reuse"], tmp_path / "again")
     assert again["wall_s"] is None and again["grippers"] == d["grippers"] and again["rows"] == d["rows"]
+    # its Snakemake logs (where --quiet let them hold job times) span at most the run's wall time
+    assert again["log_wall_s"] is None or 0 <= again["log_wall_s"] <= d["wall_s"] + 1
+
+
+def _bench_module():
+    import importlib.util
+
+    from conftest import REPO
+
+    spec = importlib.util.spec_from_file_location("bench_default_run_unit", REPO / "bench" / "perf" / "bench_default_run.py")
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    return module
+
+
+def test_the_learned_baselines_training_is_summarised_per_seed(tmp_path):
+    """Where the config names the learned baseline, each seed's run of its train.json is a row."""
+    module = _bench_module()
+    model = tmp_path / "results" / "benchmark" / "franka_panda" / "model"
+    model.mkdir(parents=True)
+    runs = [{"seed": k, "checkpoint": f"seed{k}/model.pt", "steps": 2000, "trained_steps": 2000, "seconds": 60.0 + k,
+             "final_loss": 0.5 - k / 10, "checkpoint_bytes": 1000 + k, "train_objects": 160} for k in (0, 1)]
+    (model / "train.json").write_text(json.dumps({"threads": 1, "runs": runs}))
+    assert module.training_summary(tmp_path, ["franka_panda"], ["prior"]) == []
+    rows = module.training_summary(tmp_path, ["franka_panda"], ["prior", "learned"])
+    assert [(r["gripper"], r["seed"], r["seconds"], r["final_loss"], r["checkpoint_bytes"], r["threads"]) for r in rows] == [
+        ("franka_panda", 0, 60.0, 0.5, 1000, 1), ("franka_panda", 1, 61.0, 0.4, 1001, 1)]
 
 
 def test_a_reused_runs_wall_is_its_snakemake_logs_spans(tmp_path):
     """--reuse on a run made elsewhere: its wall time is each Snakemake log's first to last job
     time, summed over the invocations (a run resumed once has two logs)."""
-    import importlib.util
-
-    from conftest import REPO
-
-    spec = importlib.util.spec_from_file_location("bench_default_run_logs", REPO / "bench" / "perf" / "bench_default_run.py")
-    module = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(module)
+    module = _bench_module()
     logs = tmp_path / ".snakemake" / "log"
     assert module.log_wall_s(tmp_path) is None
     logs.mkdir(parents=True)

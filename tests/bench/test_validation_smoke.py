@@ -45,14 +45,11 @@ def test_mesh(tmp_path):
     assert d["repeat"] == 1 and d["compare_rev"] is None
 
 
-@pytest.mark.validation
 def test_analytic(tmp_path):
-    """The Panda on the box's four corner cases, the long box at two lever arms and the hammer's
-    bar at two of GRASPA's distances: each case's limit-surface value decides its prediction, the
-    clear cases agree with it, and none of the grids breaks monotonicity. (Analytic parts; the
-    hammer's distances from GRASPA's executions.)"""
-    root = require_validation("graspa")
-    d = run_bench("validation/bench_analytic.py", ["--graspa", str(root)], tmp_path)
+    """The Panda on the box's four corner cases and the long box at two lever arms: each case's
+    limit-surface value decides its prediction, the clear cases agree with it, and none of the
+    grids breaks monotonicity. (Analytic parts: no external data.)"""
+    d = run_bench("validation/bench_analytic.py", [], tmp_path)
     assert list(d["grippers"]) == ["franka_panda"] and d["band"] == 1.25 and d["turn_threshold_rad"] == 0.05
     g = d["grippers"]["franka_panda"]
     linear, rotation, s = g["linear"], g["rotation"], g["summary"]
@@ -75,8 +72,19 @@ def test_analytic(tmp_path):
     assert all(v == [] for v in s["monotonicity_violations"].values())
     assert s["load_across_per_kg_m_s2"] > 9.81 * 0.9 and s["alpha_max_rad_s2"] > 0
     assert 0 < s["twist_lever_m"]["line"] < s["twist_lever_m"]["face"]
-    # the hammer's bar at GRASPA's nearest and farthest grasp across its handle (from the real
-    # executions in ../shared): YCB's mass, the bar's face overlap as the lever, the real outcome kept
+    assert "hammer" not in d and g["hammer"] == [] and s["hammer_still_by_section"] == {}
+
+
+@pytest.mark.validation
+def test_analytic_hammer(tmp_path):
+    """The hammer's bar at GRASPA's nearest and farthest grasp across its handle (from the real
+    executions in ../shared): YCB's mass, the bar's face overlap as the lever, the real outcome
+    kept; held 18 cm from its centre of mass, the pads cannot hold it still, and it turns."""
+    root = require_validation("graspa")
+    d = run_bench("validation/bench_analytic.py", ["--grids", "hammer", "--graspa", str(root)], tmp_path)
+    g = d["grippers"]["franka_panda"]
+    s = g["summary"]
+    assert g["linear"] == [] and g["rotation"] == []
     h, hammer = d["hammer"], g["hammer"]
     assert h["mass_kg"] == 0.665 and list(h["sections_m"]) == ["bar"] and len(h["graspa"]) == 2
     assert 0.03 < h["graspa"][0]["arm"] < h["graspa"][1]["arm"] < h["length_m"] / 2
@@ -84,7 +92,14 @@ def test_analytic(tmp_path):
     assert all(r["shape"] == "hammer_bar" and r["friction"] == 0.5 and r["twist_lever_m"] == s["twist_lever_m"]["face"]
                for r in hammer)
     assert hammer[0]["limit_surface"] < hammer[1]["limit_surface"]  # a longer arm asks more of the pads
-    assert s["hammer_still"]["cases"] == 2 and list(s["hammer_still_by_section"]) == ["bar"]
+    far = hammer[1]
+    assert far["lever_arm"] > 0.15 and far["clear"] and not far["predicted"] and not far["still"], far
+    assert far["turn_rad"] > 10 * d["turn_threshold_rad"]
+    b = s["hammer_still_by_section"]["bar"]
+    assert s["hammer_still"]["cases"] == b["cases"] == 2 and list(s["hammer_still_by_section"]) == ["bar"]
+    assert b["still"] + b["turned"] == 2 and b["turned_successes"] <= b["successes"] <= 2
+    assert b["turn_min_rad"] <= far["turn_rad"] == b["turn_max_rad"]
+    assert h["frictions"] == [0.5]
 
 
 @pytest.mark.validation
