@@ -157,8 +157,13 @@ def benchmark_summary(work: Path, grippers: list[str], baselines: list[str]) -> 
     for g in grippers:
         for b in baselines:
             r = json.loads((work / "results" / "benchmark" / g / b / "benchmark.json").read_text())
+            o = r["overall"]
+            lo, hi = o["wilson95"] if o.get("wilson95") else (None, None)
             rows.append({"gripper": g, "baseline": b, "split": r["split"], "grasps_per_seed": r["grasps"],
-                         "seeds": r["seeds"], **{k: r["overall"][k] for k in BENCHMARK_KEYS}})
+                         "seeds": r["seeds"], **{k: o[k] for k in BENCHMARK_KEYS},
+                         # flat copies for the docs' tables: the interval's ends, each seed's rate
+                         "wilson95_low": lo, "wilson95_high": hi,
+                         **{f"success_rate_seed{k}": v for k, v in (o.get("success_rate_by_seed") or {}).items()}})
     return rows
 
 

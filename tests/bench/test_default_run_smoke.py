@@ -71,6 +71,24 @@ def test_the_learned_baselines_training_is_summarised_per_seed(tmp_path):
         ("franka_panda", 0, 60.0, 0.5, 1000, 1), ("franka_panda", 1, 61.0, 0.4, 1001, 1)]
 
 
+def test_the_benchmarks_baselines_are_summarised_per_gripper(tmp_path):
+    """Each baseline's benchmark.json gives one row: its overall figures, the interval's ends and
+    each seed's rate flat (the docs' table reads them)."""
+    module = _bench_module()
+    for b, rate in (("prior", 0.9), ("learned", 0.8)):
+        folder = tmp_path / "results" / "benchmark" / "franka_panda" / b
+        folder.mkdir(parents=True)
+        overall = {"objects": 2, "failed": 0, "grasps": 40, "successes": int(40 * rate), "success_rate": rate,
+                   "wilson95": [rate - 0.1, rate + 0.05], "success_rate_by_seed": {"0": rate, "1": rate - 0.02},
+                   "collision_rate": 0.0, "coverage": 0.5, "emd": 0.03}
+        (folder / "benchmark.json").write_text(json.dumps({"split": "test", "grasps": 10, "seeds": [0, 1],
+                                                           "overall": overall}))
+    rows = module.benchmark_summary(tmp_path, ["franka_panda"], ["prior", "learned"])
+    assert [(r["baseline"], r["success_rate"], r["wilson95_low"], r["wilson95_high"], r["success_rate_seed0"],
+             r["success_rate_seed1"], r["grasps_per_seed"]) for r in rows] == [
+        ("prior", 0.9, 0.9 - 0.1, 0.9 + 0.05, 0.9, 0.9 - 0.02, 10), ("learned", 0.8, 0.8 - 0.1, 0.8 + 0.05, 0.8, 0.8 - 0.02, 10)]
+
+
 def test_a_reused_runs_wall_is_its_snakemake_logs_spans(tmp_path):
     """--reuse on a run made elsewhere: its wall time is each Snakemake log's first to last job
     time, summed over the invocations (a run resumed once has two logs)."""
