@@ -161,8 +161,11 @@ def benchmark_summary(work: Path, grippers: list[str], baselines: list[str]) -> 
             lo, hi = o["wilson95"] if o.get("wilson95") else (None, None)
             rows.append({"gripper": g, "baseline": b, "split": r["split"], "grasps_per_seed": r["grasps"],
                          "seeds": r["seeds"], **{k: o[k] for k in BENCHMARK_KEYS},
-                         # flat copies for the docs' tables: the interval's ends, each seed's rate
-                         "wilson95_low": lo, "wilson95_high": hi,
+                         # flat copies for the docs' tables: the pooled rate the interval is of (the
+                         # mean over parts differs where parts scored different counts), its ends,
+                         # each seed's rate, and the test parts scored of those asked
+                         "pooled_success_rate": o["successes"] / o["grasps"] if o["grasps"] else None,
+                         "wilson95_low": lo, "wilson95_high": hi, "asked": o["objects"] + o["failed"],
                          **{f"success_rate_seed{k}": v for k, v in (o.get("success_rate_by_seed") or {}).items()}})
     return rows
 

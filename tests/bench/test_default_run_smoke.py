@@ -85,8 +85,10 @@ def test_the_benchmarks_baselines_are_summarised_per_gripper(tmp_path):
                                                            "overall": overall}))
     rows = module.benchmark_summary(tmp_path, ["franka_panda"], ["prior", "learned"])
     assert [(r["baseline"], r["success_rate"], r["wilson95_low"], r["wilson95_high"], r["success_rate_seed0"],
-             r["success_rate_seed1"], r["grasps_per_seed"]) for r in rows] == [
-        ("prior", 0.9, 0.9 - 0.1, 0.9 + 0.05, 0.9, 0.9 - 0.02, 10), ("learned", 0.8, 0.8 - 0.1, 0.8 + 0.05, 0.8, 0.8 - 0.02, 10)]
+             r["success_rate_seed1"], r["grasps_per_seed"], r["asked"]) for r in rows] == [
+        ("prior", 0.9, 0.9 - 0.1, 0.9 + 0.05, 0.9, 0.9 - 0.02, 10, 2),
+        ("learned", 0.8, 0.8 - 0.1, 0.8 + 0.05, 0.8, 0.8 - 0.02, 10, 2)]
+    assert [r["pooled_success_rate"] for r in rows] == [36 / 40, 32 / 40]
 
 
 def test_a_reused_runs_wall_is_its_snakemake_logs_spans(tmp_path):
