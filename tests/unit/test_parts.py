@@ -8,6 +8,7 @@ from __future__ import annotations
 import csv
 import hashlib
 import io
+import json
 import re
 
 import numpy as np
@@ -186,10 +187,15 @@ def test_the_benchmark_config_needs_nothing_outside_the_checkout():
     assert "graspfactory make-parts --out data/parts --per-family 20 --seed 0" in text
     assert "snakemake --cores all --configfile config.benchmark.yaml" in text
     assert sum(cfg["split"]["fractions"].values()) == pytest.approx(1.0)
-    # every stage of the workflow has its estimate in the comments
-    for stage in ("import_object", "repair", "decimate", "decompose", "sample", "collide", "cluster", "evaluate",
-                  "merge", "stats"):
-        assert re.search(rf"^#.*\b{stage}\b", text, re.MULTILINE), stage
+    # its time is the measured one: the comments send the reader to docs/parts.md, whose table is
+    # rendered from the committed run of this config, with every rule of the workflow in it
+    assert "docs/parts.md" in text and "bench/results/benchmark_run.json" in text
+    run = json.loads((REPO / "bench" / "results" / "benchmark_run.json").read_text())
+    assert run["config"] == "config.benchmark.yaml" and run["log_wall_s"] > 0
+    for rule in ("import_object", "repair", "decimate", "decompose", "sample", "collide", "cluster", "evaluate",
+                 "merge", "stats", "train", "benchmark"):
+        assert run["rule_seconds"][rule] > 0, rule
+    assert "<!-- table benchmark_run rule_seconds" in (REPO / "docs" / "parts.md").read_text()
 
 
 def test_the_docs_tables_are_the_codes_ranges():
