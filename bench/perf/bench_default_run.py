@@ -113,18 +113,16 @@ def trial_stops(work: Path, gripper: str) -> dict | None:
     for store in sorted((work / "results" / "grasps" / gripper).glob("*/eval.zarr")):
         if read_meta(store)["status"] != "ok":
             continue
-        a = read_arrays(store, ["trial_approach_stop"]) if (store / "trial_approach_stop").exists() else None
-        if a is None:
+        if not (store / "trial_approach_stop").exists():
             return None
-        stops.append(np.asarray(a["trial_approach_stop"], np.float64).reshape(-1))
-    x = 1e3 * np.concatenate(stops) if stops else np.zeros(0)
+        stops.append(read_arrays(store, ["trial_approach_stop"])["trial_approach_stop"].reshape(-1))
+    x = 1e3 * np.concatenate(stops).astype(np.float64) if stops else np.zeros(0)
     hit = x[x > 0]
-    counts = np.histogram(hit, bins=list(STOP_BINS_MM) + [np.inf])[0] if len(hit) else np.zeros(len(STOP_BINS_MM), int)
     labels = [f"{a:g}-{b:g} mm" for a, b in zip(STOP_BINS_MM, STOP_BINS_MM[1:])] + [f"over {STOP_BINS_MM[-1]:g} mm"]
-    q = np.quantile(hit, [0.5, 0.9, 1.0]) if len(hit) else [None] * 3
+    counts = np.histogram(hit, bins=[*STOP_BINS_MM, np.inf])[0]
+    median, p90, top = (float(v) for v in np.quantile(hit, [0.5, 0.9, 1.0])) if len(hit) else (None, None, None)
     return {"trials": int(len(x)), "stopped": int(len(hit)), "stopped_rate": float(len(hit) / len(x)) if len(x) else None,
-            "median_mm": None if q[0] is None else float(q[0]), "p90_mm": None if q[1] is None else float(q[1]),
-            "max_mm": None if q[2] is None else float(q[2]),
+            "median_mm": median, "p90_mm": p90, "max_mm": top,
             "histogram_mm": {k: int(c) for k, c in zip(labels, counts)}}
 
 

@@ -108,7 +108,7 @@ SMOKE_GRID = {"shapes": ["box"], "masses": (0.1, 4.0), "frictions": (0.05, 0.8),
 HAMMER_LENGTH = 0.40
 HAMMER_SECTIONS = {"bar": (0.033, 0.026), "round": (0.030, 0.030)}  # m: across the closing axis (x), along the approach (z)
 DEFAULT_GRASPA = REPO.parent / "shared" / "validation" / "graspa"
-#: the columns of an agreement (``agreement`` in ``main``)
+#: the columns of an :func:`agreement`
 AGREEMENT = ("cases", "agree", "clear_cases", "agree_clear", "held_but_predicted_to_slip", "dropped_but_predicted_to_hold")
 #: what --smoke changes in the options (explicit options still win)
 SMOKE = {"grippers": ["franka_panda"]}
@@ -241,7 +241,31 @@ def hammer_part(section: str) -> trimesh.Trimesh:
     return bar
 
 
-def hammer_section(rows: list[dict], section: str, agreement) -> dict:
+def judged(limit: float, o, turn: float | None = None) -> dict:
+    """A case's prediction from its limit-surface value and its outcome ``o``: the fields every
+    grid's row shares, with ``still`` (succeeded, turned less than ``turn`` rad) where ``turn`` is
+    given (the grids held off the centre of mass)."""
+    row = {"limit_surface": limit, "predicted": bool(limit <= 1.0), "clear": bool(limit < 1 / BAND or limit > BAND),
+           "success": bool(o.success)}
+    if turn is not None:
+        row["still"] = bool(o.success and o.slip_rotation < turn)
+    return {**row, "failure": o.failure, "turn_rad": o.slip_rotation}
+
+
+def agreement(rows: list[dict], key: str) -> dict:
+    """How often ``key`` (``success`` or ``still``) is as predicted, over every case and over the
+    clear ones, and the clear misses each way."""
+    if not rows:
+        return {"cases": 0}
+    clear = [x for x in rows if x["clear"]]
+    return {"cases": len(rows), "agree": float(np.mean([x["predicted"] == x[key] for x in rows])),
+            "clear_cases": len(clear),
+            "agree_clear": float(np.mean([x["predicted"] == x[key] for x in clear])) if clear else None,
+            "held_but_predicted_to_slip": sum(x[key] and not x["predicted"] for x in clear),
+            "dropped_but_predicted_to_hold": sum(x["predicted"] and not x[key] for x in clear)}
+
+
+def hammer_section(rows: list[dict], section: str) -> dict:
     """One section's hammer cases: ``agreement`` of "held still" with the prediction, and how many
     were predicted to hold still, held still, and succeeded (a bar that turns but stays between the
     pads succeeds), and the least and most it turned (rad)."""
@@ -349,9 +373,7 @@ def main(argv: list[str] | None = None) -> int:
                 limit = limit_surface(motion, mass, 0.0, inertia_about_closing_axis(mesh, mass), 2 * mu * n,
                                       2 * mu * n * k)
                 linear.append({"shape": name, "mass": mass, "friction": mu, "grip_scale": s, "squeeze_n": n,
-                               "limit_surface": limit, "predicted": bool(limit <= 1.0),
-                               "clear": bool(limit < 1 / BAND or limit > BAND), "success": bool(o.success),
-                               "failure": o.failure, "turn_rad": o.slip_rotation})
+                               **judged(limit, o)})
             print(f"  {gname} {name}: done", file=sys.stderr)
         long_box = trimesh.creation.box((0.04, 0.16, 0.05))
         rotation = []
@@ -362,11 +384,8 @@ def main(argv: list[str] | None = None) -> int:
         for (r, mass, mu), o in zip(grid, outcomes):
             n = squeeze_force(gripper, 0.04, min(0.04 + open_clear, gripper.max_width))
             limit = limit_surface(motion, mass, r, inertia_about_closing_axis(long_box, mass), 2 * mu * n, 2 * mu * n * k)
-            still = bool(o.success and o.slip_rotation < args.turn)
             rotation.append({"shape": "long_box", "lever_arm": r, "mass": mass, "friction": mu, "squeeze_n": n,
-                             "limit_surface": limit, "predicted": bool(limit <= 1.0),
-                             "clear": bool(limit < 1 / BAND or limit > BAND), "success": bool(o.success),
-                             "still": still, "failure": o.failure, "turn_rad": o.slip_rotation})
+                             **judged(limit, o, args.turn)})
         if grid:
             print(f"  {gname} rotation: done", file=sys.stderr)
         hammer = []
@@ -383,22 +402,9 @@ def main(argv: list[str] | None = None) -> int:
                 limit = limit_surface(motion, mass, x["arm"], inertia_about_closing_axis(bar, mass), 2 * mu * n,
                                       2 * mu * n * k)
                 hammer.append({"shape": "hammer_" + section, "lever_arm": x["arm"], "friction": mu, "squeeze_n": n,
-                               "twist_lever_m": k, "limit_surface": limit, "predicted": bool(limit <= 1.0),
-                               "clear": bool(limit < 1 / BAND or limit > BAND), "success": bool(o.success),
-                               "still": bool(o.success and o.slip_rotation < args.turn), "failure": o.failure,
-                               "turn_rad": o.slip_rotation, "real_lifted": x["lifted"]})
+                               "twist_lever_m": k, **judged(limit, o, args.turn), "real_lifted": x["lifted"]})
         if real:
             print(f"  {gname} hammer: done", file=sys.stderr)
-
-        def agreement(rows, key):
-            if not rows:
-                return {"cases": 0}
-            clear = [x for x in rows if x["clear"]]
-            return {"cases": len(rows), "agree": float(np.mean([x["predicted"] == x[key] for x in rows])),
-                    "clear_cases": len(clear),
-                    "agree_clear": float(np.mean([x["predicted"] == x[key] for x in clear])) if clear else None,
-                    "held_but_predicted_to_slip": sum(x[key] and not x["predicted"] for x in clear),
-                    "dropped_but_predicted_to_hold": sum(x["predicted"] and not x[key] for x in clear)}
 
         by_shape = {s: agreement([x for x in linear if x["shape"] == s], "success") for s in shapes()}
         summary = {
@@ -408,7 +414,7 @@ def main(argv: list[str] | None = None) -> int:
             "linear": agreement(linear, "success"), "linear_by_shape": by_shape,
             "rotation_label": agreement(rotation, "success"), "rotation_still": agreement(rotation, "still"),
             "hammer_still": agreement(hammer, "still"),
-            "hammer_still_by_section": {s: hammer_section(hammer, s, agreement) for s in grids["hammer_sections"] if real},
+            "hammer_still_by_section": {s: hammer_section(hammer, s) for s in grids["hammer_sections"] if real},
             "monotonicity_violations": {
                 "linear": monotone_violations(linear, {"mass": True, "friction": False, "grip_scale": False}, "success"),
                 "rotation": monotone_violations(rotation, {"lever_arm": True, "mass": True, "friction": False}, "success"),
