@@ -23,7 +23,8 @@ seeded by its name as ``evaluate-grasps`` seeds it):
     python bench/validation/bench_surface.py [--sets default ycb abc acronym thingi10k]
         [--grasps 6] [--validation DIR] [--objects ID ...]
 
-``--smoke``: the kingpin nut and one Thingi10K mesh, two grasps each (seconds). Prints tables and
+``--smoke``: the kingpin nut, a Thingi10K box and a Thingi10K mesh that touches itself (simulated
+on a copy the SDF takes), two grasps each (seconds). Prints tables and
 writes bench/results/surface.json. Single process; CPU seconds are the fairer figure on a shared
 machine.
 """
@@ -50,7 +51,7 @@ from graspfactory.grasps.collide import collide  # noqa: E402
 from graspfactory.grasps.sample import MESH_NAMES, sample_grasps  # noqa: E402
 from graspfactory.mesh.repair import repair  # noqa: E402
 from graspfactory.objects import load_mesh_file, read_manifest  # noqa: E402
-from graspfactory.physics.decompose import decompose, hull_arrays, read_surface, sdf_unsuitable  # noqa: E402
+from graspfactory.physics.decompose import decompose, hull_arrays, read_surface, sdf_copy, sdf_unsuitable  # noqa: E402
 from graspfactory.physics.external import external_object  # noqa: E402
 from graspfactory.physics.stages import evaluate_grasps  # noqa: E402
 
@@ -60,7 +61,8 @@ SETS = ("default", "ycb", "abc", "acronym", "thingi10k")
 REFERENCE = "kingpin_bolt"
 GRIPPER = "franka_panda"
 #: what --smoke changes (explicit options still win)
-SMOKE = {"sets": ["default", "thingi10k"], "objects": ["kingpin_nut", REFERENCE, "37620"], "grasps": 2}
+SMOKE = {"sets": ["default", "thingi10k"], "objects": ["kingpin_nut", REFERENCE, "37620", "thingi10k/complex/49889"],
+         "grasps": 2}
 
 
 def items(sets, validation: Path, only=None):
@@ -81,8 +83,8 @@ def items(sets, validation: Path, only=None):
     if "thingi10k" in sets:
         out += [(f"thingi10k/{p.parent.name}", p.stem, p, 0.001)
                 for p in sorted((validation / "thingi10k-defects").glob("*/*.stl"))]
-    if only:
-        out = [it for it in out if it[1] in only]
+    if only:  # an object id, or SET/ID for one set's
+        out = [it for it in out if it[1] in only or f"{it[0]}/{it[1]}" in only]
     # the reference first: every row's cost is compared with it
     return sorted(out, key=lambda it: it[1] != REFERENCE)
 
@@ -133,7 +135,9 @@ def measure_one(group, oid, path, scale, cfg, gripper, k) -> dict:
                 "measure_cpu_s": time.process_time() - t, "chamfer_mm": s["chamfer_mm"], "p99_mm": s["p99_mm"],
                 "max_mm": s["hausdorff_mm"], "within_bound": rec["surface_within_bound"],
                 "representation": rec["representation"],
-                "simulated_faces": rec.get("simulated_surface", {}).get("faces")})
+                "simulated_faces": rec.get("simulated_surface", {}).get("faces"),
+                "sdf_copy": {k: rec["sdf_copy"][k] for k in ("because", "moved_vertices", "p99_mm", "hausdorff_mm")}
+                if "sdf_copy" in rec else None})
     params = cfg["evaluate"]
     obj = external_object(repaired, hulls, params, rec)
     row["sdf_cook_cpu_s"] = None
@@ -153,10 +157,17 @@ def measure_one(group, oid, path, scale, cfg, gripper, k) -> dict:
         # the same grasps on the other representation: the labels the parts' error changes (out of
         # bound), or an invariance the exact surface must keep (within it); not on a mesh whose SDF
         # is not defined everywhere (decompose.sdf_unsuitable)
-        row["sdf_unsuitable"] = sdf_unsuitable(repaired)
+        row["sdf_unsuitable"], other_rec = rec.get("surface_unsuitable", ""), dict(rec, representation="parts")
+        if rec["representation"] == "parts" and not row["sdf_unsuitable"]:  # within the bound: its surface, or its copy
+            other_rec["representation"] = "surface"
+            if sdf_unsuitable(repaired):
+                copy, fixed = sdf_copy(repaired, p, np.random.default_rng(dseed))
+                if copy is None:
+                    row["sdf_unsuitable"] = f"{sdf_unsuitable(repaired)} ({fixed['why']})"
+                else:
+                    other_rec["surface_mesh"] = (np.asarray(copy.vertices), np.asarray(copy.faces))
         if not row["sdf_unsuitable"]:
-            other = external_object(repaired, hulls, params, dict(rec, representation="surface"
-                                                                  if rec["representation"] == "parts" else "parts"))
+            other = external_object(repaired, hulls, params, other_rec)
             t_other, fails_other = cost_per_trial(other, gripper, poses, widths, params)
             row["other_failures"] = {f: fails_other.count(f) for f in sorted(set(fails_other))}
             row["labels_same_as_other"] = int(sum((a == "none") == (b == "none") for a, b in zip(fails, fails_other)))
@@ -167,7 +178,7 @@ def measure_one(group, oid, path, scale, cfg, gripper, k) -> dict:
 def main(argv: list[str] | None = None):
     ap = argparse.ArgumentParser()
     ap.add_argument("--sets", nargs="+", default=list(SETS), choices=SETS)
-    ap.add_argument("--objects", nargs="+", default=None, help="only these object ids")
+    ap.add_argument("--objects", nargs="+", default=None, help="only these object ids (or SET/ID)")
     ap.add_argument("--grasps", type=int, default=6, help="Panda grasps simulated per object for the cost")
     ap.add_argument("--validation", default=str(VALIDATION), help="the validation data's folder")
     if "--smoke" in (sys.argv[1:] if argv is None else argv):
@@ -211,14 +222,17 @@ def main(argv: list[str] | None = None):
         if r["status"] != "ok":
             print(f"  {r['set']}/{r['object']}: {r['status']}: {r['reason']}")
     summary = {}
-    for name in ["all", *SETS]:
-        sel = [r for r in ok if name == "all" or r["set"].split("/")[0] == name]
+    def member(r, name):  # "outside": every mesh but the default objects (the issue's "other meshes")
+        return name == "all" or r["set"].split("/")[0] == name or (name == "outside" and r["set"] != "default")
+
+    for name in ["all", "outside", *SETS]:
+        sel = [r for r in ok if member(r, name)]
         if not sel:
             continue
         dec = [r["decompose_cpu_s"] for r in sel]
         costs = [r for r in sel if r.get("trial_cost_vs_reference_parts") is not None]
         summary[name] = {
-            "meshes": sum(1 for r in rows if name == "all" or r["set"].split("/")[0] == name),
+            "meshes": sum(1 for r in rows if member(r, name)),
             "accepted": len(sel), "within_bound": sum(r["within_bound"] for r in sel),
             "surface": sum(r["representation"] == "surface" for r in sel),
             "flagged_if_parts": sum(not r["within_bound"] for r in sel),
@@ -234,6 +248,8 @@ def main(argv: list[str] | None = None):
             "labels_same_as_other": sum(r.get("labels_same_as_other", 0) for r in sel),
             "grasps_within_bound": sum(r.get("grasps", 0) for r in sel if r["within_bound"] and "labels_same_as_other" in r),
             "flagged": sum(r["representation"] == "parts" and not r["within_bound"] for r in sel),
+            "flagged_share": sum(r["representation"] == "parts" and not r["within_bound"] for r in sel) / len(sel),
+            "on_sdf_copy": sum(r.get("sdf_copy") is not None for r in sel),
             "labels_same_within_bound": sum(r.get("labels_same_as_other", 0) for r in sel if r["within_bound"]),
         }
     print(table([{"group": k, **v} for k, v in summary.items()],

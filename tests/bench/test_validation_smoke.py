@@ -173,13 +173,18 @@ def test_graspa(tmp_path):
 
 @pytest.mark.validation
 def test_surface(tmp_path):
-    """The kingpin bolt and nut (their parts within the bound) and a clean Thingi10K box: each row
-    its parts' distance to the surface on 2 x 20,000 samples, the representation that follows from
-    the bound, and the cost per trial against the bolt's."""
+    """The kingpin bolt and nut (their parts within the bound), a clean Thingi10K box and a
+    Thingi10K mesh that touches itself: each row its parts' distance to the surface on 2 x 20,000
+    samples, the representation that follows from the bound (the last on a copy the SDF takes),
+    and the cost per trial against the bolt's."""
     root = require_validation("thingi10k-defects")
     d = run_bench("validation/bench_surface.py", ["--validation", str(root.parent)], tmp_path)
     rows = {r["object"]: r for r in d["rows"]}
-    assert list(rows) == ["kingpin_bolt", "kingpin_nut", "37620"]
+    assert list(rows) == ["kingpin_bolt", "kingpin_nut", "37620", "49889"]
+    touching = rows["49889"]
+    assert touching["set"] == "thingi10k/complex" and not touching["within_bound"]
+    assert "touches itself" in touching["sdf_copy"]["because"]  # manifold3d parts its sheets here itself
+    assert touching["sdf_copy"]["p99_mm"] <= d["bound"]["p99_mm"] and touching["sdf_unsuitable"] == ""
     bound = d["bound"]
     for r in rows.values():
         assert r["status"] == "ok" and r["parts"] >= 1 and r["decompose_cpu_s"] > 0
@@ -193,4 +198,5 @@ def test_surface(tmp_path):
     assert d["reference"]["object"] == "kingpin_bolt"
     assert d["reference"]["trial_cpu_s_parts"] > 0 and d["reference"]["trial_cpu_s_surface"] > 0
     s = d["summary"]["all"]
-    assert s["meshes"] == s["accepted"] == 3 and s["within_bound"] + s["flagged_if_parts"] == 3
+    assert s["meshes"] == s["accepted"] == 4 and s["within_bound"] + s["flagged_if_parts"] == 4
+    assert s["on_sdf_copy"] == 1 and s["flagged"] == 0 and d["summary"]["outside"]["accepted"] == 2

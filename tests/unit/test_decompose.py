@@ -178,20 +178,61 @@ def test_a_dense_surface_is_simulated_on_a_copy_within_the_bound(params):
     assert len(f) == record["simulated_surface"]["faces"] and v.shape[1] == 3
 
 
-def test_a_mesh_that_touches_itself_is_not_given_to_the_sdf(params):
+def test_a_mesh_that_touches_itself_is_given_to_the_sdf_as_a_copy_whose_sheets_are_apart(params):
     """Two cubes sharing one corner point, kept apart by separate vertices: closed, but PhysX
-    would weld the corner into a non-manifold mesh. Out of the bound, it is simulated on its parts
-    (flagged) with the reason, not on a signed distance field that is not defined there."""
-    from graspfactory.physics.decompose import self_touching
+    would weld the corner into a non-manifold mesh. Out of the bound, it is simulated on a copy
+    whose two corner vertices are moved apart, each into its own cube, within the bound of the
+    mesh; where the bound is tighter than the copy, on its parts (flagged) with both reasons."""
+    from graspfactory.physics.decompose import DETOUCH_M, read_surface, self_touching
 
     a = trimesh.creation.box((0.02, 0.02, 0.02))
     b = a.copy()
     b.apply_translation([0.02, 0.02, 0.02])
     pair = trimesh.util.concatenate([a, b])
     assert pair.is_watertight and self_touching(pair) == 2 and self_touching(a) == 0
-    _, rec = hull_arrays([pair.convex_hull.vertices], pair, params, 3, "pair")
-    assert not rec["surface_within_bound"] and rec["representation"] == "parts"
-    assert "touches itself at 2 vertices" in rec["surface_unsuitable"]
+    arrays, rec = hull_arrays([pair.convex_hull.vertices], pair, params, 3, "pair")
+    assert not rec["surface_within_bound"] and rec["representation"] == "surface"
+    assert "touches itself at 2 vertices" in rec["sdf_copy"]["because"] and rec["sdf_copy"]["moved_vertices"] == 2
+    v, f = read_surface(arrays)
+    copy = trimesh.Trimesh(v, f, process=False)
+    assert copy.is_watertight and self_touching(copy) == 0 and copy.volume == pytest.approx(pair.volume, rel=1e-3)
+    corner = np.linalg.norm(v - 0.01, axis=1)
+    moved = np.sort(corner)[:2]  # the two copies of the shared corner, each a step into its own cube
+    assert np.allclose(moved, DETOUCH_M, rtol=1e-3)
+    assert np.sign(v[np.argsort(corner)[:2]] - 0.01).sum(axis=1).tolist() in ([-3, 3], [3, -3])
+    assert rec["sdf_copy"]["hausdorff_mm"] < 0.1
+    _, strict = hull_arrays([pair.convex_hull.vertices], pair, dict(params, max_p99_mm=0.0, max_surface_mm=1e-6), 3, "pair")
+    assert strict["representation"] == "parts" and "sdf_copy" not in strict
+    assert "touches itself at 2 vertices" in strict["surface_unsuitable"]
+    assert "its copy lies out of the surface bound" in strict["surface_unsuitable"]
+
+
+def test_a_mesh_whose_bodies_overlap_is_simulated_on_their_union(params):
+    """Two boxes that overlap by half (Thingi10K's 54227, the ABC part's three solids): the SDF
+    takes their union, a quarter less than the two bodies' volumes, judged within the bound
+    without the faces of each box that lie inside the other (no finger reaches them: measured,
+    they would read up to 10 mm). A box with a closed cavity (an inward body) keeps its cavity."""
+    from graspfactory.physics.decompose import _both_ways, read_surface, sdf_copy, sdf_unsuitable
+
+    a = trimesh.creation.box((0.04, 0.02, 0.02))
+    b = a.copy()
+    b.apply_translation([0.02, 0.0, 0.0])
+    pair = trimesh.util.concatenate([a, b])
+    assert "overlap" in sdf_unsuitable(pair)
+    arrays, rec = hull_arrays([pair.convex_hull.vertices * 0.9], pair, params, 3, "pair")
+    assert rec["representation"] == "surface" and rec["sdf_copy"]["bodies"] == 2
+    v, f = read_surface(arrays)
+    union = trimesh.Trimesh(v, f, process=False)
+    assert union.is_watertight and sdf_unsuitable(union) == ""
+    assert union.volume == pytest.approx(0.06 * 0.02 * 0.02, rel=1e-6)
+    assert rec["sdf_copy"]["p99_mm"] < 1e-3 and rec["sdf_copy"]["hausdorff_mm"] < 1e-3
+    d, _ = _both_ways(pair, union, 4000, np.random.default_rng(0))  # each box's end inside the other
+    assert 0.005 < d.max() <= 0.01
+    outer, hole = trimesh.creation.box((0.04, 0.04, 0.04)), trimesh.creation.box((0.01, 0.01, 0.01))
+    hole.invert()
+    hollow = trimesh.util.concatenate([outer, hole])
+    copy, done = sdf_copy(hollow, params, np.random.default_rng(0))
+    assert done["cavities"] == 1 and copy.volume == pytest.approx(hollow.volume, rel=1e-6)
 
 
 def test_a_mesh_with_faces_of_no_area_is_not_given_to_the_sdf():

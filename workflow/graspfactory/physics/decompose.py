@@ -46,6 +46,14 @@ from .protocol import inertia_per_kg
 
 #: PhysX cooks a convex mesh with at most this many vertices (its vertexLimit, 255).
 PHYSX_HULL_VERTICES = 255
+#: a sample this near another surface lies on it, whichever side rounding puts it (m)
+ON_SURFACE_M = 1e-6
+#: how far :func:`sdf_copy` moves a vertex where the mesh touches itself, into its own sheet (m):
+#: far above float32's rounding of a part's coordinates (about 1e-8 m at 0.1 m: PhysX welded
+#: Thingi10K's 49883 at its float32-equal vertices), far below the surface bound (1 mm) and the
+#: SDF's spacing (1 mm). Measured: SAPIEN cooks and steps the copies of 49883, 49884 and 49220
+#: (0.2 CPU-s a trial), whose meshes it could not
+DETOUCH_M = 1e-5
 
 
 def hull_union(hulls: list[np.ndarray]) -> trimesh.Trimesh:
@@ -57,7 +65,16 @@ def hull_union(hulls: list[np.ndarray]) -> trimesh.Trimesh:
                            np.asarray(m.tri_verts, dtype=np.int64), process=False)
 
 
-def _both_ways(mesh: trimesh.Trimesh, parts: trimesh.Trimesh, n: int, rng: np.random.Generator) -> tuple[np.ndarray, int]:
+def _outside(points: np.ndarray, mesh: trimesh.Trimesh) -> tuple[np.ndarray, np.ndarray]:
+    """(whether each point lies outside ``mesh``, its distance to the surface). Inside or outside:
+    the side of the closest face's plane (exact away from edges; at an edge or a corner the point
+    is within the distance to it anyway)."""
+    closest, d, fid = closest_on_faces(points, mesh)
+    return np.einsum("ij,ij->i", points - closest, np.asarray(mesh.face_normals)[fid]) > 0, d
+
+
+def _both_ways(mesh: trimesh.Trimesh, parts: trimesh.Trimesh, n: int, rng: np.random.Generator,
+               mesh_inside: bool = True) -> tuple[np.ndarray, int]:
     """m: the distances of ``n`` area-weighted samples on ``mesh`` to ``parts``' surface (where the
     parts lack material, or add it over the surface) and of ``n`` samples on ``parts`` to the mesh's
     surface, those that lie outside the mesh (phantom material), and how many samples on ``parts``
@@ -65,13 +82,18 @@ def _both_ways(mesh: trimesh.Trimesh, parts: trimesh.Trimesh, n: int, rng: np.ra
     cut's two sides, a gap of micrometres, up to centimetres from the surface inside the material)
     belong to the union's boundary but no finger can reach them.
 
-    Inside or outside: the side of the closest face's plane (exact away from edges; at an edge or
-    a corner the point is within the distance to it anyway)."""
+    ``mesh_inside`` False: the mesh's samples that lie inside ``parts`` are left out too (and
+    counted with the others): the faces of a mesh's body that lie inside another of its bodies
+    (:func:`sdf_copy`), which no finger reaches either; where ``parts`` adds material over the
+    mesh's surface, its own samples outside the mesh still measure it."""
     pa, _ = trimesh.sample.sample_surface(mesh, n, seed=rng)
     pb, _ = trimesh.sample.sample_surface(parts, n, seed=rng)
-    closest, d, fid = closest_on_faces(pb, mesh)
-    outside = np.einsum("ij,ij->i", pb - closest, np.asarray(mesh.face_normals)[fid]) > 0
-    return np.concatenate([point_to_mesh(pa, parts), d[outside]]), int((~outside).sum())
+    outside, d = _outside(pb, mesh)
+    if mesh_inside:
+        return np.concatenate([point_to_mesh(pa, parts), d[outside]]), int((~outside).sum())
+    a_outside, da = _outside(pa, parts)
+    keep = a_outside | (da <= ON_SURFACE_M)  # on the copy's surface: the side is rounding's
+    return np.concatenate([da[keep], d[outside]]), int((~outside).sum() + (~keep).sum())
 
 
 def _figures(d: np.ndarray, inside: int, mesh: trimesh.Trimesh) -> dict:
@@ -452,6 +474,7 @@ def hull_arrays(hulls: list[np.ndarray], mesh: trimesh.Trimesh, params: dict | N
         record["surface_bound_mm"] = surface_bound(params)
         record["surface_within_bound"] = within_bound(surface, params)
         record["representation"] = "parts"
+        base = None  # what the SDF gets: the mesh, or a copy it can take (sdf_copy)
         if not record["surface_within_bound"]:
             policy = params["out_of_bound"]
             if policy == "reject":
@@ -463,14 +486,23 @@ def hull_arrays(hulls: list[np.ndarray], mesh: trimesh.Trimesh, params: dict | N
             if policy == "surface":
                 why = sdf_unsuitable(mesh)
                 if why:
-                    record["surface_unsuitable"] = why + ": simulated on the parts, flagged"
+                    base, fixed = sdf_copy(mesh, params, rng)
+                    if base is None:
+                        record["surface_unsuitable"] = f"{why} ({fixed['why']}): simulated on the parts, flagged"
+                    else:
+                        record["representation"], record["sdf_copy"] = "surface", dict(fixed, because=why)
                 else:
                     record["representation"] = "surface"
     arrays = {"hull_vertices": Array(verts, ("vertex", "xyz"), "m"),
               "hull_ends": Array(ends, ("hull",), None, {"description": "exclusive cumulative ends into hull_vertices"})}
     if record.get("representation") == "surface":
-        surface, record["simulated_surface"] = simulated_surface(mesh, params, rng)
-        if surface is not None:
+        surface, record["simulated_surface"] = simulated_surface(mesh, params, rng, base)
+        if record["simulated_surface"].get("too_dense"):
+            record["representation"] = "parts"
+            record["surface_unsuitable"] = (f"its surface has {record['simulated_surface']['faces']} faces, over 4 x "
+                                            f"surface_max_faces, and no decimated copy lies within the bound: "
+                                            "simulated on the parts, flagged")
+        elif surface is not None:
             arrays["surface_vertices"] = Array(np.asarray(surface.vertices, dtype=np.float64), ("surface_vertex", "xyz"), "m",
                                                {"description": "the simulated surface (simulated_surface in the record)"})
             arrays["surface_faces"] = Array(np.asarray(surface.faces, dtype=np.int64), ("surface_face", "corner"), None)
@@ -482,9 +514,7 @@ def self_touching(mesh: trimesh.Trimesh) -> int:
     touches itself (two sheets meeting at a point or an edge, kept apart by separate vertices).
     PhysX welds them on loading, and its SDF of the welded, non-manifold mesh is not defined there
     ("Mesh is not suitable for SDF", measured on Thingi10K's 49883)."""
-    v = np.asarray(mesh.vertices, dtype=np.float32)
-    _, counts = np.unique(v, axis=0, return_counts=True)
-    return int(counts[counts > 1].sum())
+    return int(len(_touching_vertices(mesh)))
 
 
 def sdf_unsuitable(mesh: trimesh.Trimesh) -> str:
@@ -504,6 +534,66 @@ def sdf_unsuitable(mesh: trimesh.Trimesh) -> str:
         return (f"{overlap} pairs of the mesh's closed bodies overlap, where a signed distance by inside and "
                 "outside is not defined")
     return ""
+
+
+def sdf_copy(mesh: trimesh.Trimesh, params: dict, rng: np.random.Generator) -> tuple[trimesh.Trimesh | None, dict]:
+    """A copy of a closed mesh that PhysX's SDF can take where the mesh cannot (:func:`sdf_unsuitable`):
+
+    - its bodies made one solid (manifold3d): the union of its outward bodies less its cavities
+      (the inward ones), which leaves out the faces of a body inside another (Thingi10K's 54227,
+      the ABC part's three solids) and, by manifold3d's own processing, faces of no area;
+    - where it then touches itself, each such vertex moved :data:`DETOUCH_M` towards the centroid
+      of its own neighbours: into its own sheet, which parts the sheets whether they meet as two
+      solids or as two cavities.
+
+    The copy is kept only where the SDF can take it and it lies within the surface bound of the
+    mesh (:func:`within_bound`; the mesh's samples inside the copy are left out, :func:`_both_ways`).
+    Returns (the copy or None; the record: what was done, its distance to the mesh or why not)."""
+    bodies = mesh.split(only_watertight=False) if mesh.body_count > 1 else [mesh]
+    solids, cavities = [], []
+    for b in bodies:
+        faces = np.asarray(b.faces)
+        inward = float(b.volume) < 0
+        m = manifold3d.Manifold(manifold3d.Mesh(np.asarray(b.vertices, np.float32),
+                                                np.ascontiguousarray(faces[:, ::-1] if inward else faces, dtype=np.uint32)))
+        if m.status() != manifold3d.Error.NoError:
+            return None, {"why": f"manifold3d cannot take a body of it ({m.status().name})"}
+        (cavities if inward else solids).append(m)
+    if not solids:
+        return None, {"why": "no body of it is wound outward"}
+    one = manifold3d.Manifold.batch_boolean(solids, manifold3d.OpType.Add) if len(solids) > 1 else solids[0]
+    if cavities:
+        one = one - (manifold3d.Manifold.batch_boolean(cavities, manifold3d.OpType.Add) if len(cavities) > 1 else cavities[0])
+    out = one.to_mesh()
+    copy = trimesh.Trimesh(np.asarray(out.vert_properties[:, :3], dtype=np.float64),
+                           np.asarray(out.tri_verts, dtype=np.int64), process=False)
+    done = {"bodies": len(bodies), "cavities": len(cavities), "moved_vertices": 0}
+    touching = _touching_vertices(copy)
+    if len(touching):
+        v = np.array(copy.vertices)
+        neighbours = copy.vertex_neighbors
+        for i in touching:
+            toward = v[neighbours[i]].mean(axis=0) - v[i]
+            norm = float(np.linalg.norm(toward))
+            if norm > 0:
+                v[i] += toward / norm * min(DETOUCH_M, 0.1 * norm)
+        copy = trimesh.Trimesh(v, copy.faces, process=False)
+        done["moved_vertices"] = len(touching)
+    why = sdf_unsuitable(copy)
+    if why:
+        return None, dict(done, why=f"its copy is not suitable either: {why}")
+    figures = _figures(*_both_ways(mesh, copy, params["distance_samples"], rng, mesh_inside=False), mesh)
+    done.update({k: figures[k] for k in ("p99_mm", "hausdorff_mm")}, faces=int(len(copy.faces)))
+    if not within_bound(figures, params):
+        return None, dict(done, why="its copy lies out of the surface bound")
+    return copy, done
+
+
+def _touching_vertices(mesh: trimesh.Trimesh) -> np.ndarray:
+    """The vertices that share their float32 position with another (:func:`self_touching`)."""
+    v = np.asarray(mesh.vertices, dtype=np.float32)
+    _, inverse, counts = np.unique(v, axis=0, return_inverse=True, return_counts=True)
+    return np.flatnonzero(counts[inverse.reshape(-1)] > 1)
 
 
 def overlapping_bodies(mesh: trimesh.Trimesh, max_bodies: int = 64) -> int:
@@ -529,33 +619,39 @@ def overlapping_bodies(mesh: trimesh.Trimesh, max_bodies: int = 64) -> int:
     return n
 
 
-def simulated_surface(mesh: trimesh.Trimesh, params: dict, rng: np.random.Generator) -> tuple[trimesh.Trimesh | None, dict]:
-    """The triangle mesh an engine simulates as the exact surface: the mesh itself, or, where it has
-    more than ``surface_max_faces`` faces, a closed quadric-decimated copy (:func:`closed_decimation`)
-    of that many, or of twice or four times as many where the smaller is not within the surface
-    bound of the mesh (:func:`within_bound`, the same samples both ways). PhysX makes a contact point per mesh vertex near a pad, and its step's time
+def simulated_surface(mesh: trimesh.Trimesh, params: dict, rng: np.random.Generator,
+                      base: trimesh.Trimesh | None = None) -> tuple[trimesh.Trimesh | None, dict]:
+    """The triangle mesh an engine simulates as the exact surface: the mesh itself (or ``base``, a
+    copy the SDF takes in its place: :func:`sdf_copy`), or, where that has more than
+    ``surface_max_faces`` faces, a closed quadric-decimated copy (:func:`closed_decimation`) of that
+    many, or of twice or four times as many where the smaller is not within the surface bound of
+    the mesh (:func:`within_bound`, the same samples both ways). PhysX makes a contact point per mesh vertex near a pad, and its step's time
     follows them (measured on GRASPA's scissors scan, 65,536 faces: 279 contact points per check and
     0.86 CPU-s per trial; 15 and 0.17 on its convex parts). Returns (the copy, or None for the mesh
     itself; the record: faces, the copy's distance to the mesh, and the copies tried before it)."""
-    n = len(mesh.faces)
+    start = mesh if base is None else base
+    n = len(start.faces)
     cap = int(params["surface_max_faces"])
+    undecimated = {"faces": n, "decimated": False, **({} if base is None else {"copy": "sdf_copy"})}
     if cap <= 0 or n <= cap:
-        return None, {"faces": n, "decimated": False}
+        return base, undecimated
     tried = []
     for faces in (cap, 2 * cap, 4 * cap):  # the smallest copy within the bound (a fine feature may need more faces)
         if faces >= n:
             break
-        small = closed_decimation(mesh, faces)
+        small = closed_decimation(start, faces)
         if small is None or sdf_unsuitable(small):
             tried.append({"faces": faces, "why": "not a closed manifold the SDF can take"})
             continue
-        figures = _figures(*_both_ways(mesh, small, params["distance_samples"], rng), mesh)
+        figures = _figures(*_both_ways(mesh, small, params["distance_samples"], rng, mesh_inside=base is None), mesh)
         dist = {k: figures[k] for k in ("p99_mm", "hausdorff_mm")}
         if within_bound(figures, params):
             return small, {"faces": int(len(small.faces)), "decimated": True, **dist, "tried": tried}
         tried.append({"faces": faces, "why": "out of the bound", **dist})
-    return None, {"faces": n, "decimated": False, "why": "no decimated copy was a closed manifold within the bound",
-                  "tried": tried}
+    out = dict(undecimated, why="no decimated copy was a closed manifold within the bound", tried=tried)
+    if n > 4 * cap:  # its whole surface would cost a contact point per vertex near a pad
+        out["too_dense"] = True
+    return base, out
 
 
 def read_surface(arrays: dict) -> tuple[np.ndarray, np.ndarray] | None:

@@ -598,14 +598,15 @@ properties:
       max_evaluations:
         type: integer
         minimum: 1
-        default: 400
+        default: 200
         x-unit: "- (part evaluations)"
         x-source: >
           measured (one thread, the default search settings): a part evaluation (a tree search over cuts) costs
-          about 10 to 15 ms on meshes of up to a few thousand faces; Thingi10K's 49889 (56 faces) needs 1,211
-          and 61457 (96 faces) 3,359 (14 and 27 CPU-s), the default top plate 435 (6.7 CPU-s alone, 8.6 with
-          its merge, 10.4 on a loaded machine); 400, then 100 at twice the threshold, keep one object's CoACD
-          and merge within about 8 CPU-s, of the 10 CPU-s budget for decompose
+          10 to 40 ms, and CoACD stops at the iteration that would pass the count, which may be far below it;
+          Thingi10K's 49889 (56 faces) needs 1,211 evaluations and 61457 (96 faces) 3,359 (14 and 27 CPU-s).
+          Thingi10K's 122126 (368 faces), the slowest object to decompose here, took 10.2 CPU-s in all at 400
+          (and 100 at twice the threshold; 357 and 57 evaluations), 9.9 at 250 (205 and 57) and 6.0 at 200
+          (111 and 29): 200 is the round count that keeps it within the 10 CPU-s budget for decompose
         description: >
           Effort bound on CoACD, by count, never by clock: a run that would evaluate more parts than this is
           stopped and run again at twice the threshold with a quarter as many; where that too is stopped, the
