@@ -183,7 +183,8 @@ def test_surface(tmp_path):
     assert list(rows) == ["kingpin_bolt", "kingpin_nut", "37620", "49889"]
     touching = rows["49889"]
     assert touching["set"] == "thingi10k/complex" and not touching["within_bound"]
-    assert "touches itself" in touching["sdf_copy"]["because"]  # manifold3d parts its sheets here itself
+    assert "touches itself" in touching["sdf_copy"]["because"]
+    assert touching["sdf_copy"]["moved_vertices"] == 0  # manifold3d's union parts its sheets here itself
     assert touching["sdf_copy"]["p99_mm"] <= d["bound"]["p99_mm"] and touching["sdf_unsuitable"] == ""
     bound = d["bound"]
     for r in rows.values():

@@ -156,7 +156,8 @@ def test_a_flat_part_is_left_out():
 
 def test_a_dense_surface_is_simulated_on_a_copy_within_the_bound(params):
     """A 20,480-face sphere: simulated on a 2,000-face copy, which lies within the bound; where the
-    bound is tighter than every copy (2,000, 4,000 and 8,000 faces), on the mesh itself, with the
+    bound is tighter than every copy (2,000, 4,000 and 8,000 faces), not on the mesh itself, whose
+    20,480 faces are over four times the cap (``too_dense``): on its parts, flagged, with the
     reason and the copies tried."""
     from graspfactory.physics.decompose import read_surface, simulated_surface
 
@@ -166,7 +167,7 @@ def test_a_dense_surface_is_simulated_on_a_copy_within_the_bound(params):
     assert rec["decimated"] and rec["faces"] == len(copy.faces) <= 2000 and copy.is_watertight
     assert rec["p99_mm"] <= p["max_p99_mm"] and rec["hausdorff_mm"] <= p["max_surface_mm"]
     none, why = simulated_surface(sphere, dict(p, max_p99_mm=1e-4), np.random.default_rng(0))
-    assert none is None and not why["decimated"] and "within the bound" in why["why"]
+    assert none is None and not why["decimated"] and "within the bound" in why["why"] and why["too_dense"]
     assert [t["faces"] for t in why["tried"]] == [2000, 4000, 8000]
     assert all(t["why"] == "out of the bound" and t["p99_mm"] > 1e-4 for t in why["tried"])
     assert simulated_surface(sphere, dict(p, surface_max_faces=0), np.random.default_rng(0))[0] is None
@@ -176,6 +177,12 @@ def test_a_dense_surface_is_simulated_on_a_copy_within_the_bound(params):
     assert record["representation"] == "surface" and record["simulated_surface"]["decimated"]
     v, f = read_surface(arrays)
     assert len(f) == record["simulated_surface"]["faces"] and v.shape[1] == 3
+    arrays, dense = hull_arrays([sphere.convex_hull.vertices * 0.8], sphere, dict(p, max_p99_mm=1e-4), 3, "sphere")
+    assert dense["representation"] == "parts" and read_surface(arrays) is None
+    assert "20480 faces, over 4 x surface_max_faces" in dense["surface_unsuitable"]
+    # under four times the cap, the whole mesh is simulated where no copy is within the bound
+    _, whole = simulated_surface(sphere, dict(p, max_p99_mm=1e-4, surface_max_faces=6000), np.random.default_rng(0))
+    assert not whole["decimated"] and "too_dense" not in whole
 
 
 def test_a_mesh_that_touches_itself_is_given_to_the_sdf_as_a_copy_whose_sheets_are_apart(params):

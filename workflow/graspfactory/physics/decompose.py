@@ -18,7 +18,8 @@ boolean union of the hulls (manifold3d) is sampled against the mesh's surface, b
 figures (mm) go into the decompose store's record, with whether they are within the bound where
 fingers touch (:func:`within_bound`: the 99th percentile and the largest distance, not the mean: a
 part bridging a groove puts material where none is). An object out of bound is simulated on its
-exact surface where the engine can, or flagged, or rejected (:data:`OUT_OF_BOUND`): never silently.
+exact surface where the engine can (or on a copy that PhysX's SDF can take: :func:`sdf_copy`), or
+flagged, or rejected (:data:`OUT_OF_BOUND`): never silently.
 """
 
 from __future__ import annotations
@@ -499,8 +500,10 @@ def hull_arrays(hulls: list[np.ndarray], mesh: trimesh.Trimesh, params: dict | N
         surface, record["simulated_surface"] = simulated_surface(mesh, params, rng, base)
         if record["simulated_surface"].get("too_dense"):
             record["representation"] = "parts"
-            record["surface_unsuitable"] = (f"its surface has {record['simulated_surface']['faces']} faces, over 4 x "
-                                            f"surface_max_faces, and no decimated copy lies within the bound: "
+            copied = record.pop("sdf_copy", None)
+            record["surface_unsuitable"] = ((f"{copied['because']}; its copy " if copied else "its surface ")
+                                            + f"has {record['simulated_surface']['faces']} faces, over 4 x "
+                                            "surface_max_faces, and no decimated copy lies within the bound: "
                                             "simulated on the parts, flagged")
         elif surface is not None:
             arrays["surface_vertices"] = Array(np.asarray(surface.vertices, dtype=np.float64), ("surface_vertex", "xyz"), "m",
@@ -542,9 +545,9 @@ def sdf_copy(mesh: trimesh.Trimesh, params: dict, rng: np.random.Generator) -> t
     - its bodies made one solid (manifold3d): the union of its outward bodies less its cavities
       (the inward ones), which leaves out the faces of a body inside another (Thingi10K's 54227,
       the ABC part's three solids) and, by manifold3d's own processing, faces of no area;
-    - where it then touches itself, each such vertex moved :data:`DETOUCH_M` towards the centroid
-      of its own neighbours: into its own sheet, which parts the sheets whether they meet as two
-      solids or as two cavities.
+    - where it then touches itself, each such vertex moved :data:`DETOUCH_M` along the line from
+      the centroid of the other sheets' neighbours to its own: the sheets part, whether they meet
+      as two solids or as two cavities, at a convex or a reflex vertex.
 
     The copy is kept only where the SDF can take it and it lies within the surface bound of the
     mesh (:func:`within_bound`; the mesh's samples inside the copy are left out, :func:`_both_ways`).
@@ -572,11 +575,16 @@ def sdf_copy(mesh: trimesh.Trimesh, params: dict, rng: np.random.Generator) -> t
     if len(touching):
         v = np.array(copy.vertices)
         neighbours = copy.vertex_neighbors
-        for i in touching:
-            toward = v[neighbours[i]].mean(axis=0) - v[i]
-            norm = float(np.linalg.norm(toward))
+        ring = {i: v[neighbours[i]].mean(axis=0) for i in touching}  # where each vertex's own sheet lies
+        key = np.asarray(v[touching], dtype=np.float32)
+        for i, k in zip(touching, key):
+            others = [j for j, kj in zip(touching, key) if j != i and np.array_equal(kj, k)]
+            # away from the other sheets' rings, towards its own: apart at a convex or a reflex vertex,
+            # whether two solids or two cavities meet there
+            away = ring[i] - np.mean([ring[j] for j in others], axis=0)
+            norm = float(np.linalg.norm(away))
             if norm > 0:
-                v[i] += toward / norm * min(DETOUCH_M, 0.1 * norm)
+                v[i] = v[i] + away / norm * min(DETOUCH_M, 0.1 * norm)
         copy = trimesh.Trimesh(v, copy.faces, process=False)
         done["moved_vertices"] = len(touching)
     why = sdf_unsuitable(copy)
@@ -625,7 +633,11 @@ def simulated_surface(mesh: trimesh.Trimesh, params: dict, rng: np.random.Genera
     copy the SDF takes in its place: :func:`sdf_copy`), or, where that has more than
     ``surface_max_faces`` faces, a closed quadric-decimated copy (:func:`closed_decimation`) of that
     many, or of twice or four times as many where the smaller is not within the surface bound of
-    the mesh (:func:`within_bound`, the same samples both ways). PhysX makes a contact point per mesh vertex near a pad, and its step's time
+    the mesh (:func:`within_bound`, the same samples both ways; a decimated ``base`` is judged
+    against the mesh without its faces inside ``base``, and against ``base`` both ways). Where the
+    surface has more than four times ``surface_max_faces`` and no copy is within the bound, the
+    record says ``too_dense`` (its whole surface would cost a contact point per vertex near a pad).
+    PhysX makes a contact point per mesh vertex near a pad, and its step's time
     follows them (measured on GRASPA's scissors scan, 65,536 faces: 279 contact points per check and
     0.86 CPU-s per trial; 15 and 0.17 on its convex parts). Returns (the copy, or None for the mesh
     itself; the record: faces, the copy's distance to the mesh, and the copies tried before it)."""
@@ -644,6 +656,9 @@ def simulated_surface(mesh: trimesh.Trimesh, params: dict, rng: np.random.Genera
             tried.append({"faces": faces, "why": "not a closed manifold the SDF can take"})
             continue
         figures = _figures(*_both_ways(mesh, small, params["distance_samples"], rng, mesh_inside=base is None), mesh)
+        if base is not None:  # and against the copy both ways: a decimation that bridges a groove of it is out
+            to_base = _figures(*_both_ways(base, small, params["distance_samples"], rng), base)
+            figures = {k: max(figures[k], to_base[k]) for k in ("p99_mm", "hausdorff_mm")}
         dist = {k: figures[k] for k in ("p99_mm", "hausdorff_mm")}
         if within_bound(figures, params):
             return small, {"faces": int(len(small.faces)), "decimated": True, **dist, "tried": tried}

@@ -152,8 +152,8 @@ class ObjectModel:
     #: ``surface_within_bound``; None where unknown: an object given as parts alone)
     parts_within_bound: bool | None = None
     #: (vertices, faces) of the surface simulated for ``representation`` ``"surface"`` where it is
-    #: not ``vertices`` and ``faces`` themselves (a decimated copy within the bound of a dense mesh:
-    #: ``decompose.simulated_surface``)
+    #: not ``vertices`` and ``faces`` themselves (a decimated copy within the bound of a dense mesh,
+    #: ``decompose.simulated_surface``, or a copy PhysX's SDF can take, ``decompose.sdf_copy``)
     surface_mesh: tuple | None = None
 
     def simulated_mesh(self) -> tuple[np.ndarray, np.ndarray]:
