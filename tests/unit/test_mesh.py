@@ -7,7 +7,7 @@ import trimesh
 from conftest import VALIDATION, require_validation
 from graspfactory.errors import Rejection
 from graspfactory.mesh.decimate import decimate
-from graspfactory.mesh.metrics import bbox_growth, body_problems, is_closed_manifold, surface_distance
+from graspfactory.mesh.metrics import bbox_growth, body_problems, is_closed_manifold, point_to_mesh, surface_distance
 from graspfactory.mesh.repair import RESOLUTION_BACKOFF, STEPS, repair
 from graspfactory.objects import load_mesh_file
 
@@ -261,13 +261,39 @@ def test_an_open_sheet_is_rejected_with_object_stage_reason_and_figures(config):
 
 
 @pytest.mark.validation
-def test_abc_part_is_unchanged_by_repair(config):
+def test_abc_part_is_kept_by_repair_and_its_three_solids_made_one(config):
+    """The ABC part's STEP and STL are closed and wound outward (kept), but hold three solids that
+    overlap: the part is their union, one body whose surface lies on the input's (no face moved)
+    and whose volume counts no overlap twice."""
     root = require_validation("abc")
     for f in sorted(root.glob("*.step")) + sorted(root.glob("*.stl")):
         mesh, _ = load_mesh_file(f, 1.0, f.stem)
         out, rec = repair(mesh, config["repair"], "abc", 3, np.random.default_rng(0))
         assert rec["step"] == "kept", f.name
-        assert np.array_equal(out.vertices, mesh.vertices) and np.array_equal(out.faces, mesh.faces)
+        united = rec["bodies_united"]
+        assert united["overlapping_pairs"] == 3 and united["bodies"] == mesh.body_count == 3 and out.body_count == 1
+        assert is_closed_manifold(out) and united["volume_m3"] == pytest.approx(out.volume)
+        assert 0.7 * mesh.volume < out.volume < 0.9 * mesh.volume and united["volume_before_m3"] == pytest.approx(mesh.volume)
+        on, _ = trimesh.sample.sample_surface(out, 5000, seed=np.random.default_rng(1))
+        assert point_to_mesh(on, mesh).max() < 1e-6 * np.linalg.norm(mesh.extents) + 1e-7
+
+
+def test_overlapping_bodies_are_made_one_solid_and_a_cavity_is_kept(config):
+    """Two boxes overlapping by half: one body of their union's volume and centre of mass. A box
+    with a closed cavity (an inward body inside it) is no overlap and stays as it is."""
+    a = trimesh.creation.box((0.04, 0.02, 0.02))
+    b = a.copy()
+    b.apply_translation([0.02, 0.0, 0.0])
+    pair = trimesh.util.concatenate([a, b])
+    out, rec = repair(pair, config["repair"], "pair", 3, np.random.default_rng(0))
+    assert rec["step"] == "kept" and rec["bodies_united"]["overlapping_pairs"] == 1 and out.body_count == 1
+    assert out.volume == pytest.approx(0.06 * 0.02 * 0.02, rel=1e-6) and rec["volume_m3"] == pytest.approx(out.volume)
+    assert np.allclose(out.center_mass, [0.01, 0.0, 0.0], atol=1e-7)
+    outer, hole = trimesh.creation.box((0.04, 0.04, 0.04)), trimesh.creation.box((0.01, 0.01, 0.01))
+    hole.invert()
+    hollow = trimesh.util.concatenate([outer, hole])
+    kept, rec = repair(hollow, config["repair"], "hollow", 3, np.random.default_rng(0))
+    assert "bodies_united" not in rec and kept.volume == pytest.approx(0.04 ** 3 - 0.01 ** 3)
 
 
 @pytest.mark.validation

@@ -35,6 +35,9 @@ inward as a cavity inside another body.
    above ``max_area_ratio``), it is retried at the coarser resolutions of ``RESOLUTION_BACKOFF``.
 4. rejection, with the reason and the figures of the last step tried.
 
+An accepted result whose bodies overlap is then made one solid (:func:`unite_bodies`): a part is
+its bodies' union, not their sum.
+
 Every result is measured against the input (:func:`check`): Chamfer and Hausdorff distance relative
 to the diagonal, the signed offset in millimetres of the result's surface outside and inside the
 input (:func:`~graspfactory.mesh.metrics.surface_offsets`), the bounding-box growth in each of the
@@ -54,6 +57,7 @@ from scipy.sparse.csgraph import connected_components
 from scipy.spatial import cKDTree
 
 from ..errors import Rejection
+from .bodies import one_solid, overlapping_bodies
 from .metrics import (bbox_growth, body_figures, body_problems, cavities, closest_points, flat_bodies, is_closed_manifold, mesh_record,
                       surface_distance, surface_offsets)
 
@@ -581,5 +585,26 @@ def repair(mesh: trimesh.Trimesh, params: dict, object_id: str, seed: int,
         last = tried[-1]
         raise Rejection(object_id, STAGE, f"no step of the repair gave a closed manifold within tolerance; "
                         f"{last['step']}: " + "; ".join(last["problems"]), record)
+    result = unite_bodies(result, record)
     del record["object_id"]
     return result, record
+
+
+def unite_bodies(mesh: trimesh.Trimesh, record: dict) -> trimesh.Trimesh:
+    """The accepted result made one solid where its bodies overlap (:func:`~.bodies.one_solid`):
+    the part is their union, whose mass properties count no overlap twice and whose surface has no
+    faces inside the material. The step's checks measured the result before this (the input's
+    faces inside another body are then gone by design); ``record["bodies_united"]`` gives the pairs
+    that overlapped and the volume before and after, or why the union was not taken."""
+    pairs = overlapping_bodies(mesh)
+    if not pairs:
+        return mesh
+    united, info = one_solid(mesh)
+    if united is None or not is_closed_manifold(united):
+        record["bodies_united"] = {"overlapping_pairs": pairs, "why": info.get("why", "their union is not a closed manifold")}
+        return mesh
+    record["bodies_united"] = {"overlapping_pairs": pairs, **info, "volume_before_m3": float(mesh.volume),
+                               "volume_m3": float(united.volume)}
+    record["method"] += f"; {pairs} pairs of overlapping bodies made one solid"
+    record.update(mesh_record(united))
+    return united

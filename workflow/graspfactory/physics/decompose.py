@@ -39,6 +39,7 @@ import numpy as np
 import trimesh
 from scipy.spatial import ConvexHull
 
+from ..mesh.bodies import one_solid, overlapping_bodies
 from ..mesh.metrics import closest_on_faces, point_to_mesh
 from ..errors import Rejection
 from ..store import Array
@@ -542,9 +543,9 @@ def sdf_unsuitable(mesh: trimesh.Trimesh) -> str:
 def sdf_copy(mesh: trimesh.Trimesh, params: dict, rng: np.random.Generator) -> tuple[trimesh.Trimesh | None, dict]:
     """A copy of a closed mesh that PhysX's SDF can take where the mesh cannot (:func:`sdf_unsuitable`):
 
-    - its bodies made one solid (manifold3d): the union of its outward bodies less its cavities
-      (the inward ones), which leaves out the faces of a body inside another (Thingi10K's 54227,
-      the ABC part's three solids) and, by manifold3d's own processing, faces of no area;
+    - its bodies made one solid (:func:`~graspfactory.mesh.bodies.one_solid`: the union of its
+      outward bodies less its cavities), which leaves out the faces of a body inside another and,
+      by manifold3d's own processing, faces of no area;
     - where it then touches itself, each such vertex moved :data:`DETOUCH_M` along the line from
       the centroid of the other sheets' neighbours to its own: the sheets part, whether they meet
       as two solids or as two cavities, at a convex or a reflex vertex.
@@ -552,25 +553,10 @@ def sdf_copy(mesh: trimesh.Trimesh, params: dict, rng: np.random.Generator) -> t
     The copy is kept only where the SDF can take it and it lies within the surface bound of the
     mesh (:func:`within_bound`; the mesh's samples inside the copy are left out, :func:`_both_ways`).
     Returns (the copy or None; the record: what was done, its distance to the mesh or why not)."""
-    bodies = mesh.split(only_watertight=False) if mesh.body_count > 1 else [mesh]
-    solids, cavities = [], []
-    for b in bodies:
-        faces = np.asarray(b.faces)
-        inward = float(b.volume) < 0
-        m = manifold3d.Manifold(manifold3d.Mesh(np.asarray(b.vertices, np.float32),
-                                                np.ascontiguousarray(faces[:, ::-1] if inward else faces, dtype=np.uint32)))
-        if m.status() != manifold3d.Error.NoError:
-            return None, {"why": f"manifold3d cannot take a body of it ({m.status().name})"}
-        (cavities if inward else solids).append(m)
-    if not solids:
-        return None, {"why": "no body of it is wound outward"}
-    one = manifold3d.Manifold.batch_boolean(solids, manifold3d.OpType.Add) if len(solids) > 1 else solids[0]
-    if cavities:
-        one = one - (manifold3d.Manifold.batch_boolean(cavities, manifold3d.OpType.Add) if len(cavities) > 1 else cavities[0])
-    out = one.to_mesh()
-    copy = trimesh.Trimesh(np.asarray(out.vert_properties[:, :3], dtype=np.float64),
-                           np.asarray(out.tri_verts, dtype=np.int64), process=False)
-    done = {"bodies": len(bodies), "cavities": len(cavities), "moved_vertices": 0}
+    copy, done = one_solid(mesh)
+    if copy is None:
+        return None, done
+    done["moved_vertices"] = 0
     touching = _touching_vertices(copy)
     if len(touching):
         v = np.array(copy.vertices)
@@ -602,29 +588,6 @@ def _touching_vertices(mesh: trimesh.Trimesh) -> np.ndarray:
     v = np.asarray(mesh.vertices, dtype=np.float32)
     _, inverse, counts = np.unique(v, axis=0, return_inverse=True, return_counts=True)
     return np.flatnonzero(counts[inverse.reshape(-1)] > 1)
-
-
-def overlapping_bodies(mesh: trimesh.Trimesh, max_bodies: int = 64) -> int:
-    """How many pairs of the mesh's bodies overlap by more than a millionth of its volume: one
-    solid inside another (Thingi10K's 61459, whose SDF PhysX stepped for minutes without end) or
-    the ABC part's three solids. Above ``max_bodies`` bodies every pair is counted as overlapping
-    (not checked: the check grows with their square)."""
-    bodies = mesh.split(only_watertight=False) if mesh.body_count > 1 else []
-    if len(bodies) < 2:
-        return 0
-    if len(bodies) > max_bodies:
-        return len(bodies) * (len(bodies) - 1) // 2
-    solids = [manifold3d.Manifold(manifold3d.Mesh(np.asarray(b.vertices, np.float32), np.asarray(b.faces, np.uint32)))
-              for b in bodies]
-    boxes = [b.bounds for b in bodies]
-    tol = 1e-6 * abs(float(mesh.volume))
-    n = 0
-    for i in range(len(solids)):
-        for j in range(i + 1, len(solids)):
-            if np.all(boxes[i][0] <= boxes[j][1]) and np.all(boxes[j][0] <= boxes[i][1]) \
-                    and (solids[i] ^ solids[j]).volume() > tol:
-                n += 1
-    return n
 
 
 def simulated_surface(mesh: trimesh.Trimesh, params: dict, rng: np.random.Generator,
