@@ -50,7 +50,8 @@ properties:
       manifold remesh (Huang et al. 2018, "Robust Watertight Manifold Surface Generation", via
       point-cloud-utils' make_mesh_watertight) at a resolution from the part's feature size,
       projected back onto the input; else reject. Each result is checked against the input, in
-      relative and absolute terms; the record says which step was taken and every figure.
+      relative and absolute terms; the record says which step was taken and every figure. An
+      accepted result whose bodies overlap is then made one solid, their union (record.bodies_united).
     properties:
       skip_if_watertight:
         type: boolean
