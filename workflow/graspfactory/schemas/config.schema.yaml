@@ -599,7 +599,7 @@ properties:
       max_evaluations:
         type: integer
         minimum: 1
-        default: 200
+        default: 250
         x-unit: "- (part evaluations)"
         x-source: >
           measured (one thread, the default search settings): a part evaluation (a tree search over cuts) costs
@@ -607,7 +607,9 @@ properties:
           Thingi10K's 49889 (56 faces) needs 1,211 evaluations and 61457 (96 faces) 3,359 (14 and 27 CPU-s).
           Thingi10K's 122126 (368 faces), the slowest object to decompose here, took 10.2 CPU-s in all at 400
           (and 100 at twice the threshold; 357 and 57 evaluations), 9.9 at 250 (205 and 57) and 6.0 at 200
-          (111 and 29): 200 is the round count that keeps it within the 10 CPU-s budget for decompose
+          (111 and 29). 250 keeps it within the 10 CPU-s budget for decompose and lets the default wheel
+          (217 evaluations) and GRASPA's medium clamp (231) finish, which at 200 fall back to one convex
+          hull each (99th percentile distance 11 and 21 mm instead of 3.8 and 2.4)
         description: >
           Effort bound on CoACD, by count, never by clock: a run that would evaluate more parts than this is
           stopped and run again at twice the threshold with a quarter as many; where that too is stopped, the
