@@ -285,6 +285,16 @@ _BENCHMARK_COLUMNS = ("s", "h:m:s", "max_rss", "max_vms", "max_uss", "max_pss", 
                       "cpu_time")
 
 
+def results_object(results: Path, oid: str, params: dict):
+    """The :class:`~graspfactory.physics.protocol.ObjectModel` of one object of a results tree, as
+    the evaluate rule builds it: its convex parts and its repaired mesh (which an object simulated on
+    its exact surface needs)."""
+    from graspfactory.physics.stages import object_model
+
+    objects = Path(results) / "objects" / oid
+    return object_model(str(objects / "convex.zarr"), str(objects / "repair.zarr"), params)
+
+
 def smoke_config() -> dict:
     """The repository's config.yaml with ``SMOKE_OVERRIDES`` merged into its sections, validated
     and filled with the schema's defaults like any config (the manifest's path made absolute)."""

@@ -67,13 +67,13 @@ from pathlib import Path
 import numpy as np
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
-from _common import (OUT, parse as parse_bench_args, prepare_object, smoke_config, smoke_results,  # noqa: E402
+from _common import (OUT, parse as parse_bench_args, prepare_object, results_object, smoke_config, smoke_results,  # noqa: E402
                      table, write_json)
 
 from graspfactory.config import load_config  # noqa: E402
 from graspfactory.grippers import load_gripper  # noqa: E402
 from graspfactory.objects import read_manifest, write_manifest  # noqa: E402
-from graspfactory.physics.stages import evaluate_grasps, object_model  # noqa: E402
+from graspfactory.physics.stages import evaluate_grasps  # noqa: E402
 from graspfactory.store import read_arrays, read_meta  # noqa: E402
 
 REPO = Path(__file__).resolve().parents[2]
@@ -180,7 +180,7 @@ def bench_set(set_name: str, args, cfg: dict, refs: dict[str, dict], checkpoint=
             ev = read_arrays(store, ["object_from_gripper", "width", "nominal_success", "trial_success"])
             k_trials = int(ev["trial_success"].shape[1])  # the job runs every grasp's robust trials
             P, W = ev["object_from_gripper"], ev["width"]
-            obj = object_model(str(res / "objects" / oid / "convex.zarr"), None, fast)
+            obj = results_object(res, oid, fast)
             t, c = time.perf_counter(), time.process_time()
             lab_fast = evaluate_grasps(obj, gripper, P, W, fast, workers=1)
             sim_s, sim_cpu = time.perf_counter() - t, time.process_time() - c

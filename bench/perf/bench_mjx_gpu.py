@@ -54,7 +54,7 @@ import numpy as np
 REPO = Path(__file__).resolve().parents[2]
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 sys.path.insert(0, str(REPO / "workflow"))
-from _common import OUT, parse, table, write_json  # noqa: E402  (the standard library only)
+from _common import OUT, parse, results_object, table, write_json  # noqa: E402  (the standard library only)
 
 GPU_DIR = OUT / "gpu"
 SMOKE_GPU_DIR = OUT / "smoke" / "gpu"
@@ -66,7 +66,7 @@ def prepare(results: Path, objects: list[str], grippers: list[str], gpu_dir: Pat
     from graspfactory.physics.audit import stored_trials
     from graspfactory.physics.engines import mujoco
     from graspfactory.physics.labels import FAILURES
-    from graspfactory.physics.stages import object_model, protocol_for
+    from graspfactory.physics.stages import protocol_for
     from graspfactory.store import read_arrays, read_meta
 
     gpu_dir.mkdir(parents=True, exist_ok=True)
@@ -77,7 +77,7 @@ def prepare(results: Path, objects: list[str], grippers: list[str], gpu_dir: Pat
             meta = read_meta(store)
             params = dict(meta["params"], engine="mjx")
             a = read_arrays(store)
-            obj = object_model(str(results / "objects" / oid / "convex.zarr"), None, params)
+            obj = results_object(results, oid, params)
             poses, widths, trials, blocked = stored_trials(a, gripper)
             keep = np.flatnonzero(~blocked)  # a trial stopped with nothing between the pads is not simulated
             poses, widths, trials = poses[keep], widths[keep], [trials[i] for i in keep]

@@ -100,7 +100,7 @@ from scipy.spatial.transform import Rotation
 from scipy.stats import mannwhitneyu, wilcoxon
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
-from _common import (OUT, cache_key, parse, prepare_object, repo_config, smoke_overrides, table,  # noqa: E402
+from _common import (OUT, cache_key, parse, prepare_object, repo_config, results_object, smoke_overrides, table,  # noqa: E402
                      write_if_changed, write_json)
 
 from graspfactory import seeds  # noqa: E402
@@ -111,7 +111,7 @@ from graspfactory.parts.csg import stl_bytes  # noqa: E402
 from graspfactory.parts.families import FAMILIES, Base, Bolt  # noqa: E402
 from graspfactory.physics.protocol import phase_names  # noqa: E402
 from graspfactory.physics.robust import settings, trials_for  # noqa: E402
-from graspfactory.physics.stages import evaluate_grasps, evaluate_robust, object_model, protocol_for  # noqa: E402
+from graspfactory.physics.stages import evaluate_grasps, evaluate_robust, protocol_for  # noqa: E402
 from graspfactory.stage import read_mesh  # noqa: E402
 from graspfactory.store import file_sha256, read_arrays, write_atomic  # noqa: E402
 
@@ -375,8 +375,7 @@ def main(argv: list[str] | None = None) -> int:
                              ["object_from_gripper", "width", "contact_points", "contact_normals"])
             gripper = load_gripper(Path(cfg["gripper_dir"]) / g)
             phases = phase_names(protocol_for(params, gripper)["phases"])
-            obj = object_model(str(res / "objects" / oid / "convex.zarr"), str(res / "objects" / oid / "repair.zarr"),
-                               params)
+            obj = results_object(res, oid, params)
             cls = classify_hex(cf, head) if kind == "hex" else classify_base(cf, obj.com)
             bad_name, good_name = CLASSES[kind]
             rng = seeds.rng_for(seed, oid, "evaluate", g, "failure_modes")

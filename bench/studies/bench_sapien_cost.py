@@ -35,12 +35,12 @@ from pathlib import Path
 REPO = Path(__file__).resolve().parents[2]
 sys.path.append(str(REPO / "workflow"))  # last: PYTHONPATH (another checkout's package) comes first
 sys.path.insert(0, str(REPO / "bench"))
-from _common import parse, smoke_results, write_json  # noqa: E402
+from _common import parse, results_object, smoke_results, write_json  # noqa: E402
 
 import graspfactory  # noqa: E402
 from graspfactory.config import load_config  # noqa: E402
 from graspfactory.grippers import load_gripper  # noqa: E402
-from graspfactory.physics.stages import evaluate_grasps, object_model  # noqa: E402
+from graspfactory.physics.stages import evaluate_grasps  # noqa: E402
 from graspfactory.store import read_arrays, read_meta  # noqa: E402
 
 #: cProfile rows (file name part, function name) -> category; the first match wins
@@ -61,7 +61,7 @@ def jobs(results: Path, per_object: int, params: dict, grippers: list[str]) -> l
             if not store.exists() or read_meta(store)["status"] != "ok":
                 continue
             a = read_arrays(store, ["object_from_gripper", "width"])
-            obj = object_model(str(results / "objects" / d.name / "convex.zarr"), None, params)
+            obj = results_object(results, d.name, params)
             out.append((g, d.name, gripper, obj, a["object_from_gripper"][:per_object], a["width"][:per_object]))
     return out
 

@@ -49,14 +49,14 @@ import numpy as np
 from scipy.stats import pearsonr, spearmanr
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
-from _common import OUT, RESULTS, parse, smoke_results, table, write_json  # noqa: E402
+from _common import OUT, RESULTS, parse, results_object, smoke_results, table, write_json  # noqa: E402
 
 from graspfactory.grippers import load_gripper  # noqa: E402
 from graspfactory.physics.audit import stored_trials  # noqa: E402
 from graspfactory.physics.protocol import not_simulated_collision  # noqa: E402
 from graspfactory.physics.engines import engine  # noqa: E402
 from graspfactory.physics.labels import FAILURES  # noqa: E402
-from graspfactory.physics.stages import object_model, protocol_for  # noqa: E402
+from graspfactory.physics.stages import protocol_for  # noqa: E402
 from graspfactory.store import read_arrays, read_meta  # noqa: E402
 
 REPO = Path(__file__).resolve().parents[2]
@@ -110,7 +110,7 @@ def default_objects(results: Path, objects, max_grasps: int | None, mjx_objects,
             a = read_arrays(store)
             n = len(a["success"]) if max_grasps is None else min(max_grasps, len(a["success"]))
             k = a["trial_success"].shape[1]
-            obj = object_model(str(results / "objects" / oid / "convex.zarr"), None, params)
+            obj = results_object(results, oid, params)
             poses, widths, trials, blocked = stored_trials(a, gripper, n)
             protocol = protocol_for(params, gripper)
             c0 = time.process_time()

@@ -36,12 +36,12 @@ from pathlib import Path
 import numpy as np
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
-from _common import parse, smoke_results, table, write_json  # noqa: E402
+from _common import parse, results_object, smoke_results, table, write_json  # noqa: E402
 
 from graspfactory.config import load_config  # noqa: E402
 from graspfactory.grippers import load_gripper  # noqa: E402
 from graspfactory.physics.robust import NOMINAL, Trial, trials_for  # noqa: E402
-from graspfactory.physics.stages import evaluate_grasps, evaluate_robust, object_model  # noqa: E402
+from graspfactory.physics.stages import evaluate_grasps, evaluate_robust  # noqa: E402
 from graspfactory.store import read_arrays, read_meta  # noqa: E402
 
 REPO = Path(__file__).resolve().parents[2]
@@ -86,7 +86,7 @@ def main(argv: list[str] | None = None):
                 continue
             a = read_arrays(store, ["object_from_gripper", "width", "grasp_index"])
             k = min(args.per_object, len(a["width"]))
-            obj = object_model(str(res / "objects" / d.name / "convex.zarr"), None, nominal)
+            obj = results_object(res, d.name, nominal)
             grasps[g, d.name] = (obj, a["object_from_gripper"][:k], a["width"][:k], a["grasp_index"][:k])
     grippers = {g: load_gripper(REPO / cfg["gripper_dir"] / g) for g in names}
     rows = []
