@@ -160,10 +160,11 @@ def measure_one(group, oid, path, scale, cfg, gripper, k) -> dict:
         row["sdf_unsuitable"], other_rec = rec.get("surface_unsuitable", ""), dict(rec, representation="parts")
         if rec["representation"] == "parts" and not row["sdf_unsuitable"]:  # within the bound: its surface, or its copy
             other_rec["representation"] = "surface"
-            if sdf_unsuitable(repaired):
+            why = sdf_unsuitable(repaired)
+            if why:
                 copy, fixed = sdf_copy(repaired, p, np.random.default_rng(dseed))
                 if copy is None:
-                    row["sdf_unsuitable"] = f"{sdf_unsuitable(repaired)} ({fixed['why']})"
+                    row["sdf_unsuitable"] = f"{why} ({fixed['why']})"
                 else:
                     other_rec["surface_mesh"] = (np.asarray(copy.vertices), np.asarray(copy.faces))
         if not row["sdf_unsuitable"]:
@@ -231,6 +232,7 @@ def main(argv: list[str] | None = None):
             continue
         dec = [r["decompose_cpu_s"] for r in sel]
         costs = [r for r in sel if r.get("trial_cost_vs_reference_parts") is not None]
+        flagged = sum(r["representation"] == "parts" and not r["within_bound"] for r in sel)
         summary[name] = {
             "meshes": sum(1 for r in rows if member(r, name)),
             "accepted": len(sel), "within_bound": sum(r["within_bound"] for r in sel),
@@ -247,8 +249,7 @@ def main(argv: list[str] | None = None):
             "grasps": sum(r.get("grasps", 0) for r in sel if "labels_same_as_other" in r),
             "labels_same_as_other": sum(r.get("labels_same_as_other", 0) for r in sel),
             "grasps_within_bound": sum(r.get("grasps", 0) for r in sel if r["within_bound"] and "labels_same_as_other" in r),
-            "flagged": sum(r["representation"] == "parts" and not r["within_bound"] for r in sel),
-            "flagged_share": sum(r["representation"] == "parts" and not r["within_bound"] for r in sel) / len(sel),
+            "flagged": flagged, "flagged_share": flagged / len(sel),
             "on_sdf_copy": sum(r.get("sdf_copy") is not None for r in sel),
             "labels_same_within_bound": sum(r.get("labels_same_as_other", 0) for r in sel if r["within_bound"]),
         }

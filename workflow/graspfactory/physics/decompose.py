@@ -518,7 +518,7 @@ def self_touching(mesh: trimesh.Trimesh) -> int:
     touches itself (two sheets meeting at a point or an edge, kept apart by separate vertices).
     PhysX welds them on loading, and its SDF of the welded, non-manifold mesh is not defined there
     ("Mesh is not suitable for SDF", measured on Thingi10K's 49883)."""
-    return int(len(_touching_vertices(mesh)))
+    return int(len(_touching_vertices(mesh)[0]))
 
 
 def sdf_unsuitable(mesh: trimesh.Trimesh) -> str:
@@ -557,20 +557,19 @@ def sdf_copy(mesh: trimesh.Trimesh, params: dict, rng: np.random.Generator) -> t
     if copy is None:
         return None, done
     done["moved_vertices"] = 0
-    touching = _touching_vertices(copy)
+    touching, group = _touching_vertices(copy)
     if len(touching):
         v = np.array(copy.vertices)
         neighbours = copy.vertex_neighbors
-        ring = {i: v[neighbours[i]].mean(axis=0) for i in touching}  # where each vertex's own sheet lies
-        key = np.asarray(v[touching], dtype=np.float32)
-        for i, k in zip(touching, key):
-            others = [j for j, kj in zip(touching, key) if j != i and np.array_equal(kj, k)]
-            # away from the other sheets' rings, towards its own: apart at a convex or a reflex vertex,
-            # whether two solids or two cavities meet there
-            away = ring[i] - np.mean([ring[j] for j in others], axis=0)
-            norm = float(np.linalg.norm(away))
-            if norm > 0:
-                v[i] = v[i] + away / norm * min(DETOUCH_M, 0.1 * norm)
+        ring = np.array([v[neighbours[i]].mean(axis=0) for i in touching])  # where each vertex's own sheet lies
+        # away from the other sheets' rings (the mean of the others at its point), towards its own:
+        # apart at a convex or a reflex vertex, whether two solids or two cavities meet there
+        g = np.unique(group[touching], return_inverse=True)[1].reshape(-1)
+        total, count = np.zeros((g.max() + 1, 3)), np.bincount(g)
+        np.add.at(total, g, ring)
+        away = ring - (total[g] - ring) / (count[g] - 1)[:, None]
+        norm = np.linalg.norm(away, axis=1, keepdims=True)
+        v[touching] += away / np.where(norm > 0, norm, 1.0) * np.minimum(DETOUCH_M, 0.1 * norm)
         copy = trimesh.Trimesh(v, copy.faces, process=False)
         done["moved_vertices"] = len(touching)
     why = sdf_unsuitable(copy)
@@ -583,11 +582,13 @@ def sdf_copy(mesh: trimesh.Trimesh, params: dict, rng: np.random.Generator) -> t
     return copy, done
 
 
-def _touching_vertices(mesh: trimesh.Trimesh) -> np.ndarray:
-    """The vertices that share their float32 position with another (:func:`self_touching`)."""
+def _touching_vertices(mesh: trimesh.Trimesh) -> tuple[np.ndarray, np.ndarray]:
+    """The vertices that share their float32 position with another (:func:`self_touching`), and
+    every vertex's position id (equal for vertices at one float32 position)."""
     v = np.asarray(mesh.vertices, dtype=np.float32)
     _, inverse, counts = np.unique(v, axis=0, return_inverse=True, return_counts=True)
-    return np.flatnonzero(counts[inverse.reshape(-1)] > 1)
+    inverse = inverse.reshape(-1)
+    return np.flatnonzero(counts[inverse] > 1), inverse
 
 
 def simulated_surface(mesh: trimesh.Trimesh, params: dict, rng: np.random.Generator,
