@@ -23,7 +23,8 @@ seeded by its name as ``evaluate-grasps`` seeds it):
     python bench/validation/bench_surface.py [--sets default ycb abc acronym thingi10k]
         [--grasps 6] [--validation DIR] [--objects ID ...]
 
-``--smoke``: the kingpin nut, a Thingi10K box and a Thingi10K mesh that touches itself (simulated
+``--smoke``: the kingpin nut, the axle nut (within the bound on 32 parts: on its surface, for the cost), a
+Thingi10K box and a Thingi10K mesh that touches itself (simulated
 on a copy the SDF takes), two grasps each (seconds). Prints tables and
 writes bench/results/surface.json. Single process; CPU seconds are the fairer figure on a shared
 machine.
@@ -61,7 +62,7 @@ SETS = ("default", "ycb", "abc", "acronym", "thingi10k")
 REFERENCE = "kingpin_bolt"
 GRIPPER = "franka_panda"
 #: what --smoke changes (explicit options still win)
-SMOKE = {"sets": ["default", "thingi10k"], "objects": ["kingpin_nut", REFERENCE, "37620", "thingi10k/complex/49889"],
+SMOKE = {"sets": ["default", "thingi10k"], "objects": ["kingpin_nut", "axle_nut", REFERENCE, "37620", "thingi10k/complex/49889"],
          "grasps": 2}
 
 
@@ -134,7 +135,7 @@ def measure_one(group, oid, path, scale, cfg, gripper, k) -> dict:
                 "parts": len(hulls), "volume_ratio": rec["hull_volume_ratio"], "samples": s["samples"],
                 "measure_cpu_s": time.process_time() - t, "chamfer_mm": s["chamfer_mm"], "p99_mm": s["p99_mm"],
                 "max_mm": s["hausdorff_mm"], "within_bound": rec["surface_within_bound"],
-                "representation": rec["representation"],
+                "representation": rec["representation"], "surface_for": rec.get("surface_for"),
                 "simulated_faces": rec.get("simulated_surface", {}).get("faces"),
                 "sdf_copy": {k: rec["sdf_copy"][k] for k in ("because", "moved_vertices", "p99_mm", "hausdorff_mm")}
                 if "sdf_copy" in rec else None})
@@ -251,6 +252,7 @@ def main(argv: list[str] | None = None):
             "grasps_within_bound": sum(r.get("grasps", 0) for r in sel if r["within_bound"] and "labels_same_as_other" in r),
             "flagged": flagged, "flagged_share": flagged / len(sel),
             "on_sdf_copy": sum(r.get("sdf_copy") is not None for r in sel),
+            "surface_for_cost": sum(r.get("surface_for") == "cost" and r["representation"] == "surface" for r in sel),
             "labels_same_within_bound": sum(r.get("labels_same_as_other", 0) for r in sel if r["within_bound"]),
         }
     print(table([{"group": k, **v} for k, v in summary.items()],
@@ -260,6 +262,10 @@ def main(argv: list[str] | None = None):
     p = cfg["decompose"]
     reference = None if ref is None else {"object": REFERENCE, "trial_cpu_s_parts": on(ref, "parts"),
                                           "trial_cpu_s_surface": on(ref, "surface")}
+    if ref is not None and len(ok) > 1:  # the reference again, last: how far the machine's load moved it
+        again = measure_one(ref["set"], REFERENCE, *next(it[2:] for it in items(["default"], Path(args.validation), [REFERENCE])),
+                            cfg, gripper, args.grasps)
+        reference["trial_cpu_s_parts_last"] = on(again, "parts")
     path = write_json("surface", {"rows": rows, "summary": summary, "reference": reference,
                                   "bound": {"p99_mm": p["max_p99_mm"], "max_mm": p["max_surface_mm"],
                                             "samples_each_way": p["distance_samples"]},

@@ -39,7 +39,8 @@ def test_a_concave_part_is_split_and_its_union_recorded_against_the_bound(params
                                                                  "hausdorff_mm": params["max_surface_mm"]}
     assert rec["surface_within_bound"] == (s["p99_mm"] <= params["max_p99_mm"]
                                            and s["hausdorff_mm"] <= params["max_surface_mm"])
-    assert rec["representation"] == ("parts" if rec["surface_within_bound"] else "surface")
+    many = len(hulls) > params["surface_above_parts"]  # within the bound, more parts than the surface costs
+    assert rec["representation"] == ("parts" if rec["surface_within_bound"] and not many else "surface")
     # the bore stays open: the union's volume is the ring's, not the disc's
     assert s["union_volume_m3"] == pytest.approx(ring.volume, rel=0.15)
     # and the single hull would break the bound by far
@@ -152,6 +153,39 @@ def test_a_flat_part_is_left_out():
     flat = np.c_[np.zeros(5), np.random.default_rng(0).random((5, 2))]
     assert solid(cube) and not solid(flat) and not solid(cube[:3])
     assert len(merge_hulls([cube, cube + 0.02], 1, np.inf)) == 1
+
+
+def test_parts_within_the_bound_but_many_are_simulated_on_the_surface(params):
+    """An object within the bound of more than ``surface_above_parts`` parts is simulated on its
+    exact surface where that is cheaper (``surface_for: cost``), unflagged in the engines that take
+    its parts; at the cap, or where its simulated surface would have more faces than
+    ``surface_max_faces``, on its parts, with the reason."""
+    from graspfactory.physics.protocol import ObjectModel
+
+    # a U of three boxes, its parts exactly the boxes (within the bound)
+    move = trimesh.transformations.translation_matrix
+    boxes = [trimesh.creation.box((0.06, 0.01, 0.02), move((0, -0.025, 0))),
+             trimesh.creation.box((0.01, 0.04, 0.02), move((-0.025, 0, 0))),
+             trimesh.creation.box((0.01, 0.04, 0.02), move((0.025, 0, 0)))]
+    u = trimesh.boolean.union(boxes, engine="manifold")
+    hulls = [b.vertices for b in boxes]
+    _, rec = hull_arrays(hulls, u, dict(params, surface_above_parts=2), 3, "u")
+    assert rec["surface_within_bound"] and rec["representation"] == "surface" and rec["surface_for"] == "cost"
+    obj = ObjectModel(hulls, 0.1, float(u.volume), np.zeros(3), u.vertices, u.faces,
+                      representation=rec["representation"], parts_within_bound=rec["surface_within_bound"])
+    assert obj.simulated_as(True) == "surface" and obj.simulated_as(False) == "parts"
+    assert not obj.flagged(True) and not obj.flagged(False)
+    for cap in (3, 0):  # at the cap, or the rule off
+        _, rec = hull_arrays(hulls, u, dict(params, surface_above_parts=cap), 3, "u")
+        assert rec["surface_within_bound"] and rec["representation"] == "parts" and "surface_for" not in rec
+    # a 20,480-face sphere as two parts, each its exact hull: no copy of 2,000 to 8,000 faces lies
+    # within a 0.1 um bound, and its whole surface would cost more than the parts
+    sphere = trimesh.creation.icosphere(subdivisions=5, radius=0.03)
+    two = [sphere.vertices, sphere.vertices]
+    p = dict(params, surface_above_parts=1, surface_max_faces=2000, max_p99_mm=1e-4, max_surface_mm=1e-4)
+    arrays, rec = hull_arrays(two, sphere, p, 3, "sphere")
+    assert rec["surface_within_bound"] and rec["representation"] == "parts" and "surface_for" not in rec
+    assert "20480 faces, over surface_max_faces (2000)" in rec["surface_not_cheaper"] and "surface_vertices" not in arrays
 
 
 def test_a_dense_surface_is_simulated_on_a_copy_within_the_bound(params):

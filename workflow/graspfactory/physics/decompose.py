@@ -457,8 +457,10 @@ def hull_arrays(hulls: list[np.ndarray], mesh: trimesh.Trimesh, params: dict | N
     overlap: ``hull_volume_ratio`` is the parts' volume sum over the mesh's) and,
     with ``params``, the union's surface distance to the mesh (``surface``), its bound, whether it
     is within it, and the representation the simulators get (``representation``: ``parts``, or
-    ``surface`` for an object out of bound under ``out_of_bound: surface``; out of bound under
-    ``reject``, a :class:`~graspfactory.errors.Rejection`); with ``runs``, CoACD's runs
+    ``surface``, with ``surface_for`` saying why: ``bound``, an object out of bound under
+    ``out_of_bound: surface``, or ``cost``, an object within it but of more than
+    ``surface_above_parts`` parts, whose simulated surface has at most ``surface_max_faces`` faces;
+    out of bound under ``reject``, a :class:`~graspfactory.errors.Rejection`); with ``runs``, CoACD's runs
     (``coacd_runs``: :func:`coacd_parts`; empty where the convex hull was enough)."""
     ends = np.cumsum([len(h) for h in hulls]).astype(np.int64)
     verts = np.concatenate(hulls) if hulls else np.zeros((0, 3))
@@ -477,40 +479,59 @@ def hull_arrays(hulls: list[np.ndarray], mesh: trimesh.Trimesh, params: dict | N
         record["surface_within_bound"] = within_bound(surface, params)
         record["representation"] = "parts"
         base = None  # what the SDF gets: the mesh, or a copy it can take (sdf_copy)
-        if not record["surface_within_bound"]:
-            policy = params["out_of_bound"]
-            if policy == "reject":
-                raise Rejection(object_id, "decompose",
-                                f"the convex parts' union lies {surface['p99_mm']:.2f} mm (99th percentile) and "
-                                f"{surface['hausdorff_mm']:.2f} mm (largest) from the surface, over the bound of "
-                                f"{params['max_p99_mm']} and {params['max_surface_mm']} mm "
-                                "(decompose.out_of_bound: reject)", record)
-            if policy == "surface":
-                why = sdf_unsuitable(mesh)
-                if why:
-                    base, fixed = sdf_copy(mesh, params, rng)
-                    if base is None:
-                        record["surface_unsuitable"] = f"{why} ({fixed['why']}): simulated on the parts, flagged"
-                    else:
-                        record["representation"], record["sdf_copy"] = "surface", dict(fixed, because=why)
+        within = record["surface_within_bound"]
+        if not within and params["out_of_bound"] == "reject":
+            raise Rejection(object_id, "decompose",
+                            f"the convex parts' union lies {surface['p99_mm']:.2f} mm (99th percentile) and "
+                            f"{surface['hausdorff_mm']:.2f} mm (largest) from the surface, over the bound of "
+                            f"{params['max_p99_mm']} and {params['max_surface_mm']} mm "
+                            "(decompose.out_of_bound: reject)", record)
+        cost_cap = int(params["surface_above_parts"])
+        if within and cost_cap > 0 and len(hulls) > cost_cap:
+            record["surface_for"] = "cost"  # within the bound, but more parts than the surface costs
+        elif not within and params["out_of_bound"] == "surface":
+            record["surface_for"] = "bound"
+        if record.get("surface_for"):
+            why = sdf_unsuitable(mesh)
+            if why:
+                base, fixed = sdf_copy(mesh, params, rng)
+                if base is None:
+                    record["surface_unsuitable"] = f"{why} ({fixed['why']}): simulated on the parts{_flag(within)}"
                 else:
-                    record["representation"] = "surface"
+                    record["representation"], record["sdf_copy"] = "surface", dict(fixed, because=why)
+            else:
+                record["representation"] = "surface"
     arrays = {"hull_vertices": Array(verts, ("vertex", "xyz"), "m"),
               "hull_ends": Array(ends, ("hull",), None, {"description": "exclusive cumulative ends into hull_vertices"})}
     if record.get("representation") == "surface":
         surface, record["simulated_surface"] = simulated_surface(mesh, params, rng, base)
-        if record["simulated_surface"].get("too_dense"):
+        cap = int(params["surface_max_faces"])
+        if record["surface_for"] == "cost" and 0 < cap < record["simulated_surface"]["faces"]:
+            # chosen for its cost, a surface of more faces than the cap costs more than the parts
+            record["representation"] = "parts"
+            record.pop("sdf_copy", None)
+            record.pop("surface_for")
+            record["surface_not_cheaper"] = (f"its simulated surface has {record['simulated_surface']['faces']} "
+                                             f"faces, over surface_max_faces ({cap}): simulated on the parts")
+            surface = None
+        elif record["simulated_surface"].get("too_dense"):
             record["representation"] = "parts"
             copied = record.pop("sdf_copy", None)
             record["surface_unsuitable"] = ((f"{copied['because']}; its copy " if copied else "its surface ")
                                             + f"has {record['simulated_surface']['faces']} faces, over 4 x "
                                             "surface_max_faces, and no decimated copy lies within the bound: "
-                                            "simulated on the parts, flagged")
+                                            f"simulated on the parts{_flag(record['surface_within_bound'])}")
         elif surface is not None:
             arrays["surface_vertices"] = Array(np.asarray(surface.vertices, dtype=np.float64), ("surface_vertex", "xyz"), "m",
                                                {"description": "the simulated surface (simulated_surface in the record)"})
             arrays["surface_faces"] = Array(np.asarray(surface.faces, dtype=np.int64), ("surface_face", "corner"), None)
     return arrays, record
+
+
+def _flag(within: bool) -> str:
+    """How a record's reason ends where an object is simulated on its parts: flagged where they
+    are out of the bound."""
+    return "" if within else ", flagged"
 
 
 def self_touching(mesh: trimesh.Trimesh) -> int:
