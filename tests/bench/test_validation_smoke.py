@@ -173,14 +173,15 @@ def test_graspa(tmp_path):
 
 @pytest.mark.validation
 def test_surface(tmp_path):
-    """The kingpin bolt and nut (their parts within the bound), a clean Thingi10K box and a
-    Thingi10K mesh that touches itself: each row its parts' distance to the surface on 2 x 20,000
-    samples, the representation that follows from the bound (the last on a copy the SDF takes),
-    and the cost per trial against the bolt's."""
+    """The kingpin bolt and nut (their parts within the bound), the axle nut (within it, on more
+    parts than the surface costs), a clean Thingi10K box and a Thingi10K mesh that touches itself:
+    each row its parts' distance to the surface on 2 x 20,000 samples, the representation that
+    follows from the bound and the parts (the last on a copy the SDF takes), and the cost per
+    trial against the bolt's, measured first and again last."""
     root = require_validation("thingi10k-defects")
     d = run_bench("validation/bench_surface.py", ["--validation", str(root.parent)], tmp_path)
     rows = {r["object"]: r for r in d["rows"]}
-    assert list(rows) == ["kingpin_bolt", "kingpin_nut", "37620", "49889"]
+    assert list(rows) == ["kingpin_bolt", "kingpin_nut", "axle_nut", "37620", "49889"]
     touching = rows["49889"]
     assert touching["set"] == "thingi10k/complex" and not touching["within_bound"]
     assert "touches itself" in touching["sdf_copy"]["because"]
@@ -191,13 +192,18 @@ def test_surface(tmp_path):
         assert r["status"] == "ok" and r["parts"] >= 1 and r["decompose_cpu_s"] > 0
         assert r["samples"] >= bound["samples_each_way"] and 0 <= r["p99_mm"] <= r["max_mm"]
         assert r["within_bound"] == (r["p99_mm"] <= bound["p99_mm"] and r["max_mm"] <= bound["max_mm"])
-        assert r["representation"] == ("parts" if r["within_bound"] else "surface")
+        many = r["parts"] > 8  # decompose.surface_above_parts
+        assert r["representation"] == ("parts" if r["within_bound"] and not many else "surface")
+        assert r["surface_for"] == (None if r["representation"] == "parts" else "bound" if not r["within_bound"] else "cost")
         assert (r["sdf_cook_cpu_s"] is None) == (r["representation"] == "parts")
         assert r["grasps"] == 2 and r["trial_cpu_s"] > 0 and r["trial_cost_vs_reference_parts"] > 0
         assert 0 <= r["labels_same_as_other"] <= 2 and sum(r["other_failures"].values()) == 2
     assert rows["37620"]["max_mm"] < 0.01  # a box is its own hull
     assert d["reference"]["object"] == "kingpin_bolt"
     assert d["reference"]["trial_cpu_s_parts"] > 0 and d["reference"]["trial_cpu_s_surface"] > 0
+    assert d["reference"]["trial_cpu_s_parts_last"] > 0
+    assert rows["axle_nut"]["within_bound"] and rows["axle_nut"]["parts"] > 8 and "trial_cpu_s_parts" in rows["axle_nut"]
     s = d["summary"]["all"]
-    assert s["meshes"] == s["accepted"] == 4 and s["within_bound"] + s["flagged_if_parts"] == 4
-    assert s["on_sdf_copy"] == 1 and s["flagged"] == 0 and d["summary"]["outside"]["accepted"] == 2
+    assert s["meshes"] == s["accepted"] == 5 and s["within_bound"] + s["flagged_if_parts"] == 5
+    assert s["on_sdf_copy"] == 1 and s["surface_for_cost"] == 1 and s["flagged"] == 0
+    assert d["summary"]["outside"]["accepted"] == 2
