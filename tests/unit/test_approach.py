@@ -149,3 +149,24 @@ def test_the_recording_replays_each_nominal_trial_from_where_its_hand_stopped(pa
     assert picked == [0, 1]
     check_grasp_recording(path, 0, True)
     check_grasp_recording(path, 1, False, "initial_collision", simulated=False)
+    # read back by the library, and drawn as frames (graspfactory frames)
+    from PIL import Image
+
+    from graspfactory.cli import main
+    from graspfactory.errors import InputError
+    from graspfactory.physics.record import read_recording
+
+    rec = read_recording(path)
+    g = rec["grasps"][0]
+    assert rec["properties"]["object_id"] == "box" and len(rec["mesh"][1]) == 12
+    assert g["label"].startswith("success=True") and len(g["time"]) > 50 and np.all(np.diff(g["time"]) > 0)
+    assert g["object"].shape == (len(g["time"]), 7) and "palm" in g["links"] and "palm" in g["boxes"]
+    assert all(v.shape == g["object"].shape for v in g["links"].values())
+    assert rec["grasps"][1]["label"].startswith("success=False, failure=initial_collision")
+    assert main(["frames", str(path), "0", "--out", str(tmp_path / "f.png"), "--count", "4", "--size", "800x500"]) == 0
+    assert Image.open(tmp_path / "f.png").size == (800, 500)
+    assert main(["frames", str(path), "1", "--out", str(tmp_path / "g.png")]) == 2  # its label alone
+    assert not (tmp_path / "g.png").exists()
+    (tmp_path / "not.rrd").write_text("no")
+    with pytest.raises(InputError, match="not a rerun recording"):
+        read_recording(tmp_path / "not.rrd")

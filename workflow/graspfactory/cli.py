@@ -179,6 +179,16 @@ def build_parser() -> argparse.ArgumentParser:
     a.add_argument("--view", action="store_true", help="open the rerun viewer (needs a display)")
     a.add_argument("--mesh", help="for an evaluate-grasps store: the mesh, if not where the store says")
 
+    fr = command("frames", "draw frames of one grasp in a recording (evaluate's eval.rrd or audit's) as one PNG: "
+                 "the object and the hand where the simulation put them")
+    fr.add_argument("recording", help="a recording (.rrd) written by evaluate or audit")
+    fr.add_argument("grasp", type=int, help="the grasp's index in the recording (its 'grasp' timeline)")
+    fr.add_argument("--out", help="PNG to write (default: <recording>.grasp-<grasp>.png)")
+    fr.add_argument("--count", type=int, default=6, help="frames, evenly spaced in time (default: %(default)s)")
+    fr.add_argument("--size", default="1500x1000", help="the PNG's size in pixels, WIDTHxHEIGHT (default: %(default)s)")
+    fr.add_argument("--camera", nargs=2, type=float, default=[-60.0, 25.0], metavar=("AZIMUTH", "ELEVATION"),
+                    help="view direction in degrees, about the world's +z from +x and above its x-y plane (default: -60 25)")
+
     sh = command("show", "draw one object's evaluated grasps for one gripper (each as the gripper's outline, coloured by "
                  "its success probability): a rerun recording, a GLB and a PNG")
     sh.add_argument("eval", nargs="+", help="eval stores (results/grasps/<gripper>/<object>/eval.zarr, or evaluate-grasps' "
@@ -294,6 +304,21 @@ def _dispatch(args) -> int:
         result = audit(args.eval, args.grasp, gripper, args.out, args.view, args.mesh, args.trial)
         print(result.message)
         return EXIT_OK if result.same else EXIT_DIFFERENT
+    if c == "frames":
+        from pathlib import Path
+
+        from .dataset.show import write_frames_png
+        from .errors import InputError
+        from .physics.record import read_recording
+
+        parts = args.size.lower().split("x")
+        if len(parts) != 2 or not all(v.isdigit() and int(v) > 0 for v in parts):
+            raise InputError(f"--size {args.size!r}: give WIDTHxHEIGHT in pixels, for example 1500x1000")
+        out = args.out or str(Path(args.recording).with_suffix("")) + f".grasp-{args.grasp}.png"
+        path = write_frames_png(out, read_recording(args.recording), args.grasp, args.count,
+                                (int(parts[0]), int(parts[1])), tuple(args.camera))
+        print(f"wrote {path}")
+        return EXIT_OK
     if c == "evaluate-grasps":
         from .physics.external import evaluate_external
 

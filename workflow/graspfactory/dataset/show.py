@@ -469,6 +469,132 @@ def write_png(path: str | os.PathLike, mesh: trimesh.Trimesh, segments: np.ndarr
     return target
 
 
+def _pose_matrix(pose: np.ndarray) -> np.ndarray:
+    """(4, 4) from a recorded pose: xyz, then the quaternion xyzw."""
+    from scipy.spatial.transform import Rotation
+
+    T = np.eye(4)
+    T[:3, :3] = Rotation.from_quat(pose[3:7]).as_matrix()
+    T[:3, 3] = pose[:3]
+    return T
+
+
+#: a box's six faces as corner indices into :func:`_box_corners`' eight
+BOX_FACES = ((0, 1, 3, 2), (4, 6, 7, 5), (0, 4, 5, 1), (2, 3, 7, 6), (0, 2, 6, 4), (1, 5, 7, 3))
+
+
+def _box_corners(half: np.ndarray, centre: np.ndarray, quat_xyzw: np.ndarray, T: np.ndarray) -> np.ndarray:
+    """The eight corners (world frame) of a box of a link at pose ``T``."""
+    signs = np.array([[x, y, z] for x in (-1, 1) for y in (-1, 1) for z in (-1, 1)], dtype=np.float64)
+    local = _pose_matrix(np.r_[centre, quat_xyzw])
+    c = (signs * half) @ local[:3, :3].T + local[:3, 3]
+    return c @ T[:3, :3].T + T[:3, 3]
+
+
+def write_frames_png(path: str | os.PathLike, recording: dict, grasp: int, count: int = 6,
+                     size: tuple[int, int] = (1500, 1000), view: tuple[float, float] = VIEW) -> Path:
+    """``count`` frames of one recorded grasp (``recording``: :func:`~graspfactory.physics.record.read_recording`),
+    at evenly spaced times from its start to its end, side by side in one PNG: the object's mesh
+    (grey) and the hand's boxes (the pads orange, the other links blue) where the recording put them,
+    in one view and one scale for every frame (world frame, orthographic, +z up, depth-sorted like
+    :func:`write_png`), each frame with its time and the object's displacement from its start, in
+    the world and in the palm's frame (what the grip let slip). The title is the grasp's recorded
+    label. For looking at a label without a viewer."""
+    from matplotlib.collections import PolyCollection
+    from matplotlib.figure import Figure
+
+    if grasp not in recording["grasps"]:
+        raise InputError(f"the recording has no grasp {grasp} (it has {sorted(recording['grasps'])})")
+    g = recording["grasps"][grasp]
+    if not len(g["time"]):
+        raise InputError(f"grasp {grasp} was not simulated (its label alone is recorded: {g['label']})")
+    V0, F = recording["mesh"]
+    if len(F):
+        V0, F = trimesh.remesh.subdivide_to_size(V0, F, max_edge=float(np.linalg.norm(np.ptp(V0, axis=0))) / 30,
+                                                 max_iter=6)
+    picks = np.unique(np.linspace(0, len(g["time"]) - 1, max(int(count), 1)).round().astype(int))
+    R = _view_axes(view)
+    light = R[2] + 0.6 * R[1] - 0.3 * R[0]
+    light /= np.linalg.norm(light)
+    frames = []  # per frame: (polygons in world, colours)
+    for k in picks:
+        T = _pose_matrix(g["object"][k])
+        tri = (V0 @ T[:3, :3].T + T[:3, 3])[F]
+        polys, rgb = list(tri), []
+        normal = np.cross(tri[:, 1] - tri[:, 0], tri[:, 2] - tri[:, 0])
+        normal /= np.maximum(np.linalg.norm(normal, axis=1, keepdims=True), 1e-30)
+        rgb += list(np.clip(np.asarray(MESH_RGB)[None] * (0.35 + 0.65 * np.abs(normal @ light))[:, None], 0, 1))
+        for name, (half, centres, quats) in g["boxes"].items():
+            if name not in g["links"]:
+                continue
+            L = _pose_matrix(g["links"][name][k])
+            base = np.array([0.95, 0.55, 0.2]) if "pad" in name or "finger" in name else np.array([0.3, 0.5, 0.85])
+            for h, c, q in zip(half, centres, quats):
+                corners = _box_corners(h, c, q, L)
+                for face in BOX_FACES:
+                    quad = corners[list(face)]
+                    n = np.cross(quad[1] - quad[0], quad[2] - quad[0])
+                    n /= max(float(np.linalg.norm(n)), 1e-30)
+                    polys.append(quad)
+                    rgb.append(np.clip(base * (0.45 + 0.55 * abs(float(n @ light))), 0, 1))
+        frames.append((polys, rgb))
+    every = np.concatenate([np.concatenate([q.reshape(-1, 3) for q in polys]) for polys, _ in frames]) @ R.T
+    lo, hi = every.min(0), every.max(0)
+    W, H = int(size[0]), int(size[1])
+    cols = int(np.ceil(np.sqrt(len(frames) * W / H / 1.3)))
+    rows_ = int(np.ceil(len(frames) / cols))
+    fig = Figure(figsize=(W / 100, H / 100), dpi=100, facecolor="white")
+    top = 0.92
+    pw, ph = W / cols, H * top / rows_
+    span = max(hi[0] - lo[0], (hi[1] - lo[1]) * pw / ph, 1e-9)
+    scale = 0.9 * pw / span
+    mid = 0.5 * (lo + hi)
+    palm = next((n for n in ("palm", "hand") if n in g["links"]), next(iter(g["links"]), None))
+
+    def in_palm(k):  # the object's position in the palm's frame (the grip's slip, not the lift)
+        if palm is None:
+            return g["object"][k, :3]
+        P = _pose_matrix(g["links"][palm][k])
+        return P[:3, :3].T @ (g["object"][k, :3] - P[:3, 3])
+
+    start, start_rel = g["object"][picks[0], :3], in_palm(picks[0])
+    for i, (k, (polys, rgb)) in enumerate(zip(picks, frames)):
+        r, c = divmod(i, cols)
+        ax = fig.add_axes((c / cols, top - (r + 1) * top / rows_, 1 / cols, top / rows_))
+        ax.set_axis_off()
+        screen = [(q @ R.T - mid) for q in polys]
+        depth = np.array([s_[:, 2].mean() for s_ in screen])
+        order = np.argsort(depth, kind="stable")
+        xy = [np.c_[pw / 2 + scale * screen[j][:, 0], ph / 2 + scale * screen[j][:, 1]] for j in order]
+        colours = [np.r_[rgb[j], 1.0] for j in order]
+        ax.add_collection(PolyCollection(xy, facecolors=colours, edgecolors=colours, linewidths=0.3))
+        ax.set_xlim(0, pw)
+        ax.set_ylim(0, ph)
+        ax.set_aspect("equal")
+        moved = 1000 * float(np.linalg.norm(g["object"][k, :3] - start))
+        slip = 1000 * float(np.linalg.norm(in_palm(k) - start_rel))
+        ax.text(0.03, 0.97, f"t = {g['time'][k]:.2f} s; the object moved {moved:.1f} mm, {slip:.1f} mm in the palm's frame",
+                transform=ax.transAxes, ha="left", va="top", fontsize=9)
+    name = recording["properties"].get("object_id", "")
+    fig.text(0.01, 0.99, f"{name} / {recording['properties'].get('gripper', '')}, grasp {grasp}: {g['label']}",
+             ha="left", va="top", fontsize=11)
+    fig.text(0.01, 0.955, f"world frame, +z up; view azimuth {view[0]:g} deg, elevation {view[1]:g} deg; "
+             "grey: the object's mesh; orange: pads and fingers; blue: the other links", ha="left", va="top",
+             fontsize=8, color="0.35")
+    from matplotlib.backends.backend_agg import FigureCanvasAgg
+    from PIL import Image
+
+    canvas = FigureCanvasAgg(fig)
+    canvas.draw()
+    img = Image.fromarray(np.asarray(canvas.buffer_rgba())[..., :3]).quantize(
+        colors=256, method=Image.Quantize.FASTOCTREE, dither=Image.Dither.NONE)
+    target = Path(path)
+    tmp = partial_path(target, keep_suffix=True)
+    img.save(tmp, format="PNG", optimize=True)
+    os.replace(tmp, target)
+    return target
+
+
 # --------------------------------------------------------------------------------------- show
 def output_paths(eval_store: str | os.PathLike, meta: dict, out: str | os.PathLike | None,
                  formats=FORMATS) -> dict[str, Path]:

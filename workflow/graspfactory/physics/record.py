@@ -76,3 +76,70 @@ class Recorder:
     def close(self) -> None:
         self.rec.flush()
         self.rec.disconnect()
+
+
+def read_recording(path: str | os.PathLike) -> dict:
+    """What a recording written by :class:`Recorder` holds, read back from its .rrd (rerun's chunk
+    reader): ``mesh`` (vertices, faces: the object in its own frame), ``properties`` (the
+    provenance sent with it) and ``grasps``, by grasp index: ``label`` (its text), ``time`` (s),
+    ``object`` and ``links`` (name -> (T, 7) poses at those times: xyz, then the quaternion
+    xyzw), ``boxes`` (name -> (half sizes, centres, quaternions xyzw) in the link's frame) and
+    ``force`` ((t, N) pairs). Raises :class:`~graspfactory.errors.InputError` for a file that is
+    not such a recording."""
+    from pathlib import Path
+
+    from rerun.chunk import RrdReader
+
+    from ..errors import InputError
+
+    p = Path(path)
+    if not p.is_file():
+        raise InputError(f"{p}: no such recording")
+    try:
+        chunks = RrdReader(p).stream().to_chunks()
+    except Exception as e:
+        raise InputError(f"{p}: not a rerun recording ({type(e).__name__}: {e})") from e
+    out: dict = {"mesh": None, "properties": {}, "grasps": {}}
+
+    def grasp(i: int) -> dict:
+        return out["grasps"].setdefault(int(i), {"label": "", "object": [], "links": {}, "boxes": {}, "force": []})
+
+    for chunk in chunks:
+        path_ = chunk.entity_path
+        rows = chunk.to_record_batch().to_pylist()
+        if path_ == "/world/object/mesh":
+            r = rows[0]
+            out["mesh"] = (np.asarray(r["Mesh3D:vertex_positions"], dtype=np.float64).reshape(-1, 3),
+                           np.asarray(r["Mesh3D:triangle_indices"], dtype=np.int64).reshape(-1, 3))
+        elif path_ == "/__properties/graspfactory":
+            out["properties"].update({k: _one(v) for k, v in rows[0].items() if not k.startswith("rerun.")})
+        elif path_ == "/label":
+            for r in rows:
+                grasp(r["grasp"])["label"] = _one(r["TextLog:text"])
+        elif path_ == "/finger_force":
+            for r in rows:
+                grasp(r["grasp"])["force"].append((r["sim_time"].total_seconds(), r["Scalars:scalars"][0]))
+        elif path_.endswith("/boxes") and path_.startswith("/world/hand/"):
+            name = path_.split("/")[3]
+            for r in rows:
+                grasp(r["grasp"])["boxes"][name] = (np.asarray(r["Boxes3D:half_sizes"], dtype=np.float64),
+                                                    np.asarray(r["Boxes3D:centers"], dtype=np.float64),
+                                                    np.asarray(r["Boxes3D:quaternions"], dtype=np.float64))
+        elif path_ == "/world/object" or path_.startswith("/world/hand/"):
+            for r in rows:
+                pose = (r["sim_time"].total_seconds(), *r["Transform3D:translation"][0], *r["Transform3D:quaternion"][0])
+                g = grasp(r["grasp"])
+                (g["object"] if path_ == "/world/object" else g["links"].setdefault(path_.split("/")[3], [])).append(pose)
+    if out["mesh"] is None:
+        raise InputError(f"{p}: a rerun recording, but not one of simulated grasps (no /world/object/mesh)")
+    for g in out["grasps"].values():
+        obj = np.asarray(sorted(g.pop("object")), dtype=np.float64).reshape(-1, 8)
+        g["time"], g["object"] = obj[:, 0], obj[:, 1:]
+        g["links"] = {k: np.asarray(sorted(v), dtype=np.float64).reshape(-1, 8)[:, 1:] for k, v in g["links"].items()}
+        g["force"] = np.asarray(sorted(g["force"]), dtype=np.float64).reshape(-1, 2)
+    return out
+
+
+def _one(value):
+    """A component's single value (rerun stores each as a list of one)."""
+    return value[0] if isinstance(value, list) and len(value) == 1 else value
