@@ -497,7 +497,8 @@ def write_frames_png(path: str | os.PathLike, recording: dict, grasp: int, count
     at evenly spaced times from its start to its end, side by side in one PNG: the object's mesh
     (grey) and the hand's boxes (the pads orange, the other links blue) where the recording put them,
     in one view and one scale for every frame (world frame, orthographic, +z up, depth-sorted like
-    :func:`write_png`), each frame with its time and the object's displacement from its start, in
+    :func:`write_png`; each frame centred on the object, the scale the one that shows the object
+    and the pads in every frame), each frame with its time and the object's displacement from its start, in
     the world and in the palm's frame (what the grip let slip). The title is the grasp's recorded
     label. For looking at a label without a viewer."""
     from matplotlib.collections import PolyCollection
@@ -516,7 +517,7 @@ def write_frames_png(path: str | os.PathLike, recording: dict, grasp: int, count
     R = _view_axes(view)
     light = R[2] + 0.6 * R[1] - 0.3 * R[0]
     light /= np.linalg.norm(light)
-    frames = []  # per frame: (polygons in world, colours)
+    frames, centres, near = [], [], []  # per frame: (polygons in world, colours); its centre; what must show
     for k in picks:
         T = _pose_matrix(g["object"][k])
         tri = (V0 @ T[:3, :3].T + T[:3, 3])[F]
@@ -524,13 +525,16 @@ def write_frames_png(path: str | os.PathLike, recording: dict, grasp: int, count
         normal = np.cross(tri[:, 1] - tri[:, 0], tri[:, 2] - tri[:, 0])
         normal /= np.maximum(np.linalg.norm(normal, axis=1, keepdims=True), 1e-30)
         rgb += list(np.clip(np.asarray(MESH_RGB)[None] * (0.35 + 0.65 * np.abs(normal @ light))[:, None], 0, 1))
-        for name, (half, centres, quats) in g["boxes"].items():
+        for name, (half, centres_, quats) in g["boxes"].items():
             if name not in g["links"]:
                 continue
             L = _pose_matrix(g["links"][name][k])
-            base = np.array([0.95, 0.55, 0.2]) if "pad" in name or "finger" in name else np.array([0.3, 0.5, 0.85])
-            for h, c, q in zip(half, centres, quats):
+            touching = "pad" in name or "finger" in name
+            base = np.array([0.95, 0.55, 0.2]) if touching else np.array([0.3, 0.5, 0.85])
+            for h, c, q in zip(half, centres_, quats):
                 corners = _box_corners(h, c, q, L)
+                if touching:
+                    near.append(corners - T[:3, 3])
                 for face in BOX_FACES:
                     quad = corners[list(face)]
                     n = np.cross(quad[1] - quad[0], quad[2] - quad[0])
@@ -538,7 +542,10 @@ def write_frames_png(path: str | os.PathLike, recording: dict, grasp: int, count
                     polys.append(quad)
                     rgb.append(np.clip(base * (0.45 + 0.55 * abs(float(n @ light))), 0, 1))
         frames.append((polys, rgb))
-    every = np.concatenate([np.concatenate([q.reshape(-1, 3) for q in polys]) for polys, _ in frames]) @ R.T
+        centres.append(T[:3, 3])
+        near.append(tri.reshape(-1, 3) - T[:3, 3])
+    # every frame centred on the object, at one scale that shows the object and the pads in each
+    every = np.concatenate(near) @ R.T
     lo, hi = every.min(0), every.max(0)
     W, H = int(size[0]), int(size[1])
     cols = int(np.ceil(np.sqrt(len(frames) * W / H / 1.3)))
@@ -548,7 +555,6 @@ def write_frames_png(path: str | os.PathLike, recording: dict, grasp: int, count
     pw, ph = W / cols, H * top / rows_
     span = max(hi[0] - lo[0], (hi[1] - lo[1]) * pw / ph, 1e-9)
     scale = 0.9 * pw / span
-    mid = 0.5 * (lo + hi)
     palm = next((n for n in ("palm", "hand") if n in g["links"]), next(iter(g["links"]), None))
 
     def in_palm(k):  # the object's position in the palm's frame (the grip's slip, not the lift)
@@ -562,6 +568,7 @@ def write_frames_png(path: str | os.PathLike, recording: dict, grasp: int, count
         r, c = divmod(i, cols)
         ax = fig.add_axes((c / cols, top - (r + 1) * top / rows_, 1 / cols, top / rows_))
         ax.set_axis_off()
+        mid = centres[i] @ R.T + 0.5 * (lo + hi)
         screen = [(q @ R.T - mid) for q in polys]
         depth = np.array([s_[:, 2].mean() for s_ in screen])
         order = np.argsort(depth, kind="stable")
@@ -571,16 +578,17 @@ def write_frames_png(path: str | os.PathLike, recording: dict, grasp: int, count
         ax.set_xlim(0, pw)
         ax.set_ylim(0, ph)
         ax.set_aspect("equal")
+        ax.set_clip_on(True)
         moved = 1000 * float(np.linalg.norm(g["object"][k, :3] - start))
         slip = 1000 * float(np.linalg.norm(in_palm(k) - start_rel))
         ax.text(0.03, 0.97, f"t = {g['time'][k]:.2f} s; the object moved {moved:.1f} mm, {slip:.1f} mm in the palm's frame",
                 transform=ax.transAxes, ha="left", va="top", fontsize=9)
-    name = recording["properties"].get("object_id", "")
-    fig.text(0.01, 0.99, f"{name} / {recording['properties'].get('gripper', '')}, grasp {grasp}: {g['label']}",
-             ha="left", va="top", fontsize=11)
-    fig.text(0.01, 0.955, f"world frame, +z up; view azimuth {view[0]:g} deg, elevation {view[1]:g} deg; "
-             "grey: the object's mesh; orange: pads and fingers; blue: the other links", ha="left", va="top",
-             fontsize=8, color="0.35")
+    props = recording["properties"]
+    name = " / ".join(str(props[k]) for k in ("object_id", "gripper") if props.get(k))
+    fig.text(0.01, 0.99, f"{name + ', ' if name else ''}grasp {grasp}: {g['label']}", ha="left", va="top", fontsize=11)
+    fig.text(0.01, 0.955, f"world frame, +z up, each frame centred on the object; view azimuth {view[0]:g} deg, "
+             f"elevation {view[1]:g} deg; grey: the object's mesh; orange: pads and fingers; blue: the other links",
+             ha="left", va="top", fontsize=8, color="0.35")
     from matplotlib.backends.backend_agg import FigureCanvasAgg
     from PIL import Image
 
