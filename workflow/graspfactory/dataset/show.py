@@ -453,13 +453,19 @@ def write_png(path: str | os.PathLike, mesh: trimesh.Trimesh, segments: np.ndarr
     cb = fig.colorbar(ScalarMappable(norm=BoundaryNorm(bounds, k + 1), cmap=cmap), cax=cax, ticks=levels)
     cb.ax.set_yticklabels([f"{v:.2f}" for v in levels])
     cb.set_label(f"success probability ({k} trials)", fontsize=10)
+    return save_png(fig, path)
+
+
+def save_png(fig, path: str | os.PathLike) -> Path:
+    """A matplotlib figure drawn on the Agg canvas and written as a PNG under a temporary name,
+    then renamed. 256 colours, no dithering: a third of the bytes of the full-colour image, no
+    visible change (the pictures are a few flat colours and the mesh's greys); Pillow comes with
+    matplotlib."""
     from matplotlib.backends.backend_agg import FigureCanvasAgg
     from PIL import Image
 
     canvas = FigureCanvasAgg(fig)
     canvas.draw()
-    # 256 colours, no dithering: a third of the bytes of the full-colour image, no visible change
-    # (the picture is a few flat colours and the mesh's greys); Pillow comes with matplotlib
     img = Image.fromarray(np.asarray(canvas.buffer_rgba())[..., :3]).quantize(
         colors=256, method=Image.Quantize.FASTOCTREE, dither=Image.Dither.NONE)
     target = Path(path)
@@ -589,18 +595,7 @@ def write_frames_png(path: str | os.PathLike, recording: dict, grasp: int, count
     fig.text(0.01, 0.955, f"world frame, +z up, each frame centred on the object; view azimuth {view[0]:g} deg, "
              f"elevation {view[1]:g} deg; grey: the object's mesh; orange: pads and fingers; blue: the other links",
              ha="left", va="top", fontsize=8, color="0.35")
-    from matplotlib.backends.backend_agg import FigureCanvasAgg
-    from PIL import Image
-
-    canvas = FigureCanvasAgg(fig)
-    canvas.draw()
-    img = Image.fromarray(np.asarray(canvas.buffer_rgba())[..., :3]).quantize(
-        colors=256, method=Image.Quantize.FASTOCTREE, dither=Image.Dither.NONE)
-    target = Path(path)
-    tmp = partial_path(target, keep_suffix=True)
-    img.save(tmp, format="PNG", optimize=True)
-    os.replace(tmp, target)
-    return target
+    return save_png(fig, path)
 
 
 # --------------------------------------------------------------------------------------- show
