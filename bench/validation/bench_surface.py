@@ -10,7 +10,8 @@ seeded by its name as ``evaluate-grasps`` seeds it):
   (``coacd_runs``: stopped by the effort bound or not), the parts' volume sum over the mesh's;
 - the union's distance to the surface on ``decompose.distance_samples`` samples on each surface
   (2 x 20,000 by default): 99th percentile and largest (mm), whether within the bound, and the
-  representation the simulator gets (``parts``, or ``surface`` for an object out of bound);
+  representation the simulator gets (``parts``, or ``surface`` for an object out of bound or
+  within it on more than ``decompose.surface_above_parts`` parts: ``surface_for``);
 - SAPIEN's cost per trial: ``--grasps`` collision-free candidates of the Panda (the pipeline's
   sampler and collide on the repaired mesh, a seeded choice) simulated at the nominal settings on
   that representation, CPU seconds per trial with the SDF already cooked (its cooking is timed on
@@ -136,6 +137,7 @@ def measure_one(group, oid, path, scale, cfg, gripper, k) -> dict:
                 "measure_cpu_s": time.process_time() - t, "chamfer_mm": s["chamfer_mm"], "p99_mm": s["p99_mm"],
                 "max_mm": s["hausdorff_mm"], "within_bound": rec["surface_within_bound"],
                 "representation": rec["representation"], "surface_for": rec.get("surface_for"),
+                "surface_not_cheaper": rec.get("surface_not_cheaper"),
                 "simulated_faces": rec.get("simulated_surface", {}).get("faces"),
                 "sdf_copy": {k: rec["sdf_copy"][k] for k in ("because", "moved_vertices", "p99_mm", "hausdorff_mm")}
                 if "sdf_copy" in rec else None})

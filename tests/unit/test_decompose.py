@@ -213,7 +213,7 @@ def test_a_dense_surface_is_simulated_on_a_copy_within_the_bound(params):
     assert len(f) == record["simulated_surface"]["faces"] and v.shape[1] == 3
     arrays, dense = hull_arrays([sphere.convex_hull.vertices * 0.8], sphere, dict(p, max_p99_mm=1e-4), 3, "sphere")
     assert dense["representation"] == "parts" and read_surface(arrays) is None
-    assert "20480 faces, over 4 x surface_max_faces" in dense["surface_unsuitable"]
+    assert "20480 faces, over 4 x surface_max_faces" in dense["surface_unsuitable"] and "surface_for" not in dense
     # under four times the cap, the whole mesh is simulated where no copy is within the bound
     _, whole = simulated_surface(sphere, dict(p, max_p99_mm=1e-4, surface_max_faces=6000), np.random.default_rng(0))
     assert not whole["decimated"] and "too_dense" not in whole
@@ -243,7 +243,7 @@ def test_a_mesh_that_touches_itself_is_given_to_the_sdf_as_a_copy_whose_sheets_a
     assert np.sign(v[np.argsort(corner)[:2]] - 0.01).sum(axis=1).tolist() in ([-3, 3], [3, -3])
     assert rec["sdf_copy"]["hausdorff_mm"] < 0.1
     _, strict = hull_arrays([pair.convex_hull.vertices], pair, dict(params, max_p99_mm=0.0, max_surface_mm=1e-6), 3, "pair")
-    assert strict["representation"] == "parts" and "sdf_copy" not in strict
+    assert strict["representation"] == "parts" and "sdf_copy" not in strict and "surface_for" not in strict
     assert "touches itself at 2 vertices" in strict["surface_unsuitable"]
     assert "its copy lies out of the surface bound" in strict["surface_unsuitable"]
 

@@ -511,7 +511,9 @@ def write_frames_png(path: str | os.PathLike, recording: dict, grasp: int, count
     from matplotlib.figure import Figure
 
     if grasp not in recording["grasps"]:
-        raise InputError(f"the recording has no grasp {grasp} (it has {sorted(recording['grasps'])})")
+        has = sorted(recording["grasps"])
+        raise InputError(f"the recording has no grasp {grasp} " + (f"(it has {has})" if has else
+                         "(it has none: an object rejected before evaluate, or one with no grasp to simulate)"))
     g = recording["grasps"][grasp]
     if not len(g["time"]):
         raise InputError(f"grasp {grasp} was not simulated (its label alone is recorded: {g['label']})")
@@ -554,7 +556,7 @@ def write_frames_png(path: str | os.PathLike, recording: dict, grasp: int, count
     every = np.concatenate(near) @ R.T
     lo, hi = every.min(0), every.max(0)
     W, H = int(size[0]), int(size[1])
-    cols = int(np.ceil(np.sqrt(len(frames) * W / H / 1.3)))
+    cols = min(len(frames), int(np.ceil(np.sqrt(len(frames) * W / H / 1.3))))
     rows_ = int(np.ceil(len(frames) / cols))
     fig = Figure(figsize=(W / 100, H / 100), dpi=100, facecolor="white")
     top = 0.92

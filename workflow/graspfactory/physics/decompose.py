@@ -459,7 +459,8 @@ def hull_arrays(hulls: list[np.ndarray], mesh: trimesh.Trimesh, params: dict | N
     is within it, and the representation the simulators get (``representation``: ``parts``, or
     ``surface``, with ``surface_for`` saying why: ``bound``, an object out of bound under
     ``out_of_bound: surface``, or ``cost``, an object within it but of more than
-    ``surface_above_parts`` parts, whose simulated surface has at most ``surface_max_faces`` faces;
+    ``surface_above_parts`` parts, whatever ``out_of_bound``, whose simulated surface is the mesh
+    within ``surface_max_faces`` faces or its first decimation, else ``surface_not_cheaper``;
     out of bound under ``reject``, a :class:`~graspfactory.errors.Rejection`); with ``runs``, CoACD's runs
     (``coacd_runs``: :func:`coacd_parts`; empty where the convex hull was enough)."""
     ends = np.cumsum([len(h) for h in hulls]).astype(np.int64)
@@ -497,6 +498,7 @@ def hull_arrays(hulls: list[np.ndarray], mesh: trimesh.Trimesh, params: dict | N
                 base, fixed = sdf_copy(mesh, params, rng)
                 if base is None:
                     record["surface_unsuitable"] = f"{why} ({fixed['why']}): simulated on the parts{_flag(within)}"
+                    record.pop("surface_for")
                 else:
                     record["representation"], record["sdf_copy"] = "surface", dict(fixed, because=why)
             else:
@@ -505,9 +507,10 @@ def hull_arrays(hulls: list[np.ndarray], mesh: trimesh.Trimesh, params: dict | N
               "hull_ends": Array(ends, ("hull",), None, {"description": "exclusive cumulative ends into hull_vertices"})}
     if record.get("representation") == "surface":
         surface, record["simulated_surface"] = simulated_surface(mesh, params, rng, base)
-        cap = int(params["surface_max_faces"])
-        if record["surface_for"] == "cost" and 0 < cap < record["simulated_surface"]["faces"]:
-            # chosen for its cost, a surface of more faces than the cap costs more than the parts
+        cap, simulated = int(params["surface_max_faces"]), record["simulated_surface"]
+        if record["surface_for"] == "cost" and 0 < cap < simulated["faces"] and (
+                not simulated["decimated"] or simulated["tried"]):
+            # chosen for its cost, a surface the cap's decimation could not give costs more than the parts
             record["representation"] = "parts"
             record.pop("sdf_copy", None)
             record.pop("surface_for")
@@ -516,6 +519,7 @@ def hull_arrays(hulls: list[np.ndarray], mesh: trimesh.Trimesh, params: dict | N
             surface = None
         elif record["simulated_surface"].get("too_dense"):
             record["representation"] = "parts"
+            record.pop("surface_for")
             copied = record.pop("sdf_copy", None)
             record["surface_unsuitable"] = ((f"{copied['because']}; its copy " if copied else "its surface ")
                                             + f"has {record['simulated_surface']['faces']} faces, over 4 x "

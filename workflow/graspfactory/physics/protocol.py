@@ -146,7 +146,8 @@ class ObjectModel:
     inertia_per_kg: np.ndarray | None = None
     #: what the engines that can collide a moving body's exact surface simulate: ``"parts"`` (the
     #: convex parts) or ``"surface"`` (the repaired mesh, ``vertices`` and ``faces``: the parts'
-    #: union is out of the bound, ``decompose.out_of_bound: surface``)
+    #: union is out of the bound, ``decompose.out_of_bound: surface``, or within it on more parts
+    #: than ``decompose.surface_above_parts``)
     representation: str = "parts"
     #: whether the parts' union is within the surface bound (the decompose record's
     #: ``surface_within_bound``; None where unknown: an object given as parts alone)

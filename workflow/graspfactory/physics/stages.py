@@ -71,11 +71,13 @@ def representation_record(obj: ObjectModel, params: dict) -> dict:
 
 def parts_figures(decompose_record: dict) -> dict:
     """For the evaluate record: the parts' distance to the surface (mm) from the decompose record,
-    why the exact surface was not simulated where it was unsuitable, and, where the SDF took a copy
+    why the exact surface was not simulated where it was unsuitable or, within the bound, no
+    cheaper than the parts, and, where the SDF took a copy
     of the mesh in its place (``decompose.sdf_copy``), why and how far that copy lies from it."""
     out = {"parts_surface_mm": {k: decompose_record.get("surface", {}).get(k) for k in ("p99_mm", "hausdorff_mm")}}
-    if decompose_record.get("surface_unsuitable"):
-        out["surface_unsuitable"] = decompose_record["surface_unsuitable"]
+    for key in ("surface_unsuitable", "surface_not_cheaper"):
+        if decompose_record.get(key):
+            out[key] = decompose_record[key]
     if decompose_record.get("sdf_copy"):
         out["sdf_copy"] = {k: decompose_record["sdf_copy"][k] for k in ("because", "p99_mm", "hausdorff_mm")}
     return out

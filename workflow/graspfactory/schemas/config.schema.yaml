@@ -648,19 +648,22 @@ properties:
         default: 8
         x-unit: "- (parts)"
         x-source: >
-          measured (bench/validation/bench_surface.py before this setting existed, SAPIEN, six Panda grasps per object, CPU-s
-          per trial): PhysX's step costs more with every part near the hand (Thingi10K's 52863, within the
-          bound: 0.59 on 32 parts, and 0.36 on 15 and 0.31 on 13 where max_convex_hull was 16 and 8; the
-          kingpin bolt's 2 parts 0.08 to 0.10),
-          while its exact surface costs about the same whatever the shape (0.16 to 0.25 on most objects;
-          52863 0.20). At 8 parts the two cost alike (the kingpin nut: 0.19 on its parts, 0.16 on its
-          surface; Thingi10K's 138201: 0.25 and 0.18; 100072, 9 parts: 0.21 and 0.26). Chosen by cost
-          alone; no label was looked at
+          measured (bench/validation/bench_surface.py, SAPIEN, six Panda grasps per object, CPU-s per
+          trial, before and after this setting existed): PhysX's step costs more with every part near the
+          hand (Thingi10K's 52863, within the bound: 0.59 on 32 parts, and 0.36 on 15 and 0.31 on 13 where
+          max_convex_hull was 16 and 8; the kingpin bolt's 2 parts 0.08 to 0.11), while an exact surface
+          costs 0.16 to 0.25 on most objects (52863 0.20). Between 4 and 12 parts the two cross noisily
+          (the median of surface over parts per count 0.78 to 1.07; at 8 the kingpin nut 0.19 on its parts
+          and 0.16 on its surface, Thingi10K's 138201 0.25 and 0.18; at 9 Thingi10K's 100072 0.21 and
+          0.26); above 12 the surface is cheaper on nearly every mesh. 8 is a stated choice within that
+          band, by cost alone; no label was looked at
         description: >
           An object whose parts are within the surface bound but number more than this is simulated on
-          its exact surface by the engines that can collide one (SAPIEN; record.surface_for: cost), where
-          PhysX's SDF takes the mesh or its copy (sdf_copy) and its simulated surface has at most
-          surface_max_faces faces; the others simulate the parts, within the bound, unflagged. 0: never.
+          its exact surface by the engines that can collide one (SAPIEN; record.surface_for: cost),
+          whatever out_of_bound says, where PhysX's SDF takes the mesh or its copy (sdf_copy) and its
+          simulated surface is the mesh within surface_max_faces faces or its first decimated copy (no
+          limit where surface_max_faces is 0); else it stays on its parts (record.surface_not_cheaper).
+          The others simulate the parts, within the bound, unflagged. 0: never.
       max_ch_vertex:
         type: integer
         minimum: 8

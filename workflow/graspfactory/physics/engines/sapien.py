@@ -139,7 +139,7 @@ def _torsional_patch(shape, params: dict) -> None:
 
 
 #: this engine collides a moving body's exact surface (an object whose parts are out of the surface
-#: bound is simulated on its repaired mesh: ``ObjectModel.representation``)
+#: bound, or within it but many, is simulated on its repaired mesh: ``ObjectModel.representation``)
 EXACT_SURFACE = True
 #: PhysX's SDF: cells per subgrid (SAPIEN 3's default, 6)
 SDF_SUBGRID = 6
