@@ -10,7 +10,7 @@ import pytest
 
 from graspfactory.cli import EXIT_CODES, STAGES, build_parser, main
 
-USER_COMMANDS = {"manifest", "evaluate-grasps", "audit", "show", "report", "diff", "stats", "mesh-metrics", "acronym-export",
+USER_COMMANDS = {"manifest", "evaluate-grasps", "audit", "frames", "show", "report", "diff", "stats", "mesh-metrics", "acronym-export",
                  "acronym-import", "benchmark", "benchmark-table", "train", "make-parts"}
 
 

@@ -44,6 +44,28 @@ def test_the_exact_surface_keeps_a_bore_open_that_the_parts_fill(panda, params):
     assert surface[1].closed_width == pytest.approx(0.06 - np.sqrt(0.05**2 - h**2), abs=1e-3)
 
 
+def test_an_object_on_its_exact_surface_does_not_depend_on_its_parts(panda, params):
+    """The wall held across (as above) on the ring's exact surface, its parts once the full disc
+    and once the disc's eight sectors: the same trajectory to the bit (the parts set the shapes'
+    density, which PhysX's mass computation at the body's entry into the scene saw)."""
+    import dataclasses
+
+    from graspfactory.physics.decompose import hull_union
+
+    one = ring("surface")
+    disc = one.hulls[0]
+    angle = np.arctan2(disc[:, 1], disc[:, 0])
+    sectors = [disc[(angle >= a - 1e-9) & (angle <= a + np.pi / 4 + 1e-9)] for a in np.arange(-np.pi, np.pi, np.pi / 4)]
+    sectors = [np.vstack([h, [[0, 0, z] for z in (disc[:, 2].min(), disc[:, 2].max())]]) for h in sectors]
+    eight = dataclasses.replace(one, hulls=sectors)
+    assert eight.density != pytest.approx(one.density, rel=1e-6)  # the sectors' volume is not the disc's
+    assert hull_union(sectors).volume == pytest.approx(hull_union([disc]).volume, rel=0.05)
+    on_wall = face_grasp(panda, 0.01, offset=(0.055, 0.0, 0.0))[None]
+    a, b = (evaluate_grasps(o, panda, on_wall, np.array([0.01]), params, keep_trajectory=True)[0] for o in (one, eight))
+    assert a.success and b.success
+    assert np.array_equal(np.asarray(a.trajectory["object"]), np.asarray(b.trajectory["object"]))
+
+
 def test_what_each_engine_simulates_and_flags(params):
     obj = ring("surface")
     assert representation_record(obj, dict(params, engine="sapien")) == {

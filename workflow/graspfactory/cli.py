@@ -2,7 +2,7 @@
 
 Your commands: write a manifest of your meshes (manifest), evaluate any grasp set on a mesh with the
 dataset's physics protocol (evaluate-grasps), replay one evaluated grasp and check its label
-(audit), draw an object's evaluated grasps (show), and read, compare and exchange datasets (report,
+(audit), draw a recorded grasp's frames (frames), draw an object's evaluated grasps (show), and read, compare and exchange datasets (report,
 diff, stats, mesh-metrics, acronym-export, acronym-import). The Snakemake workflow builds the dataset itself; the stages its
 rules run, one object per call, are under `graspfactory stage <name>`. Score a grasp generator, or
 its predictions, on a dataset's split with the dataset's own protocol (benchmark), and train the

@@ -190,7 +190,12 @@ def add_object(scene: sapien.Scene, obj: ObjectModel, world_from_object: np.ndar
     """The object: one dynamic body (its shapes: :func:`object_shapes`) whose mass, centre of mass
     and inertia are the part's (``obj``: the repaired mesh's), set on the body, not derived by PhysX
     from the parts, which overlap (PhysX sums each shape's mass properties at its density, so an
-    overlap counts twice: the centre of mass moves towards it)."""
+    overlap counts twice: the centre of mass moves towards it). They are set before the body joins
+    the scene: set after, they replaced the ones SAPIEN had computed from the shapes at their
+    density, and the body's first state differed in float32's last bits with that density (which
+    the parts set), enough for a marginal trial of an object simulated on its exact surface to end
+    otherwise with other parts (measured on the bearing: a trial of 2 of the Panda's 24 grasps and
+    of 5 of the 2F-85's ended otherwise when its 8 parts were swapped for 32)."""
     mat = px.PhysxMaterial(params["friction"], params["friction"], 0.0)
     body = px.PhysxRigidDynamicComponent()
     for shape in object_shapes(obj, mat, params):
@@ -201,17 +206,17 @@ def add_object(scene: sapien.Scene, obj: ObjectModel, world_from_object: np.ndar
     body.set_max_depenetration_velocity(float(params["max_depenetration_velocity"]))
     body.set_solver_position_iterations(position_iterations(params))
     body.set_solver_velocity_iterations(int(params["velocity_iterations"]))
-    ent = sapien.Entity()
-    ent.name = "object"
-    ent.add_component(body)
-    ent.set_pose(to_pose(world_from_object))
-    scene.add_entity(ent)
     moments, axes = principal_inertia(obj.inertia)
     frame = np.eye(4)
     frame[:3, :3], frame[:3, 3] = axes, obj.com
     body.set_mass(float(obj.mass))
     body.set_cmass_local_pose(to_pose(frame))
     body.set_inertia(moments.astype(np.float32))
+    ent = sapien.Entity()
+    ent.name = "object"
+    ent.add_component(body)
+    ent.set_pose(to_pose(world_from_object))
+    scene.add_entity(ent)
     return body
 
 
@@ -419,7 +424,9 @@ def _run_group(obj: ObjectModel, gripper: Gripper, task: tuple, params: dict, pr
     w0 = worlds[0]
     drive = w0.hand.model.finger_drive  # the gains the finger drives were built with (hand.py)
     com0 = w0.com_local()
-    obj_radius = max(float(np.linalg.norm(h - com0, axis=1).max()) for h in obj.hulls)
+    # the shape simulated: a surface object's radius from its surface, not from its parts
+    shape = obj.simulated_mesh()[0] if obj.simulated_as(EXACT_SURFACE) == "surface" else np.concatenate(obj.hulls)
+    obj_radius = float(np.linalg.norm(np.asarray(shape) - com0, axis=1).max())
     run = BatchRun(gripper, params, protocol, dt, every, np.array([w.start_q for w in worlds]),
                    (float(drive.stiffness), float(drive.damping)),
                    np.array([w.hand.model.finger_drive.force_limit for w in worlds]), obj_radius)
