@@ -75,6 +75,16 @@ def _gripper(name_or_folder: str):
     return str(find_gripper(name_or_folder))
 
 
+def _png_size(text: str) -> tuple[int, int]:
+    """A PNG's ``--size`` WIDTHxHEIGHT in pixels, or an InputError saying what to give."""
+    from .errors import InputError
+
+    parts = text.lower().split("x")
+    if len(parts) != 2 or not all(v.isdigit() and int(v) > 0 for v in parts):
+        raise InputError(f"--size {text!r}: WIDTHxHEIGHT in pixels, e.g. 1200x900")
+    return int(parts[0]), int(parts[1])
+
+
 def _config_args(p, section: str, seed: bool = True):
     p.add_argument("--params", help=f"the config's {section} section as JSON (what the rules pass)")
     p.add_argument("--config", help=f"config file to take the {section} section from instead (default: the defaults)")
@@ -311,12 +321,9 @@ def _dispatch(args) -> int:
         from .errors import InputError
         from .physics.record import read_recording
 
-        parts = args.size.lower().split("x")
-        if len(parts) != 2 or not all(v.isdigit() and int(v) > 0 for v in parts):
-            raise InputError(f"--size {args.size!r}: give WIDTHxHEIGHT in pixels, for example 1500x1000")
         out = args.out or str(Path(args.recording).with_suffix("")) + f".grasp-{args.grasp}.png"
         path = write_frames_png(out, read_recording(args.recording), args.grasp, args.count,
-                                (int(parts[0]), int(parts[1])), tuple(args.camera))
+                                _png_size(args.size), tuple(args.camera))
         print(f"wrote {path}")
         return EXIT_OK
     if c == "evaluate-grasps":
@@ -331,10 +338,7 @@ def _dispatch(args) -> int:
         from .dataset.show import show
         from .errors import InputError
 
-        parts = args.size.lower().split("x")
-        if len(parts) != 2 or not all(v.isdigit() and int(v) > 0 for v in parts):
-            raise InputError(f"--size {args.size!r}: WIDTHxHEIGHT in pixels, e.g. 1200x900")
-        size = (int(parts[0]), int(parts[1]))
+        size = _png_size(args.size)
         gripper = _gripper(args.gripper) if args.gripper else None
         for store in args.eval:
             result = show(store, args.out, args.label, args.failure, args.limit, gripper, args.mesh,
