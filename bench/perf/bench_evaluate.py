@@ -25,11 +25,12 @@ reads a finished run's stores instead, for the default set). Then, per object an
   to give the whole job's labels).
 - **references**, each on the same grasps, agreement on the success label (and, for every run,
   the largest mean grip force of a grasp, ``max_mean_contact_force``, where a solver glitch shows):
-  - ``derived``: the fast settings at half the time step and twice the iterations (every other
+  - ``derived``: the fast settings at half the time step, twice the velocity iterations and
+    twice the position iterations or :data:`REFERENCE_ITERATIONS`, whichever is more (every other
     setting shared: PCM, contact offset, contact-check stride, the early end of closing);
-  - ``independent_pcm_on`` / ``independent_pcm_off``: half the time step and twice the
-    iterations, and also half the contact offset, contacts checked every step, closing run to the
-    end of its ramp (no ``grip_hold``), with PCM on / off for both grippers.
+  - ``independent_pcm_on`` / ``independent_pcm_off``: the same step and iterations, and also
+    half the contact offset, contacts checked every step, closing run to the end of its ramp (no
+    ``grip_hold``), with PCM on / off for both grippers.
   What every reference shares with the fast run: the hand and object model (masses, friction,
   drive gains, the finger armature, which models the gearbox and is not a numerical setting), the
   protocol and the success criteria (``max_slip``, ``contact_grace``: what counts as holding).
@@ -79,13 +80,24 @@ from graspfactory.store import read_arrays, read_meta  # noqa: E402
 REPO = Path(__file__).resolve().parents[2]
 THINGI = REPO.parent / "shared" / "validation" / "thingi10k-defects"
 REFERENCES = ("derived", "independent_pcm_on", "independent_pcm_off")
+#: the fewest position iterations a reference runs at (else twice the fast run's). A reference is
+#: one only where its labels have stopped moving with its iterations. Measured on Thingi10K's
+#: prism 96583 (12 of the 2F-85's grasps across its end faces, independent settings, PCM off):
+#: 10, 5, 9, 12 and 12 held at 15, 30, 60, 120 and 240 iterations, every loss a grip that gave way
+#: in the half turn under a load of about 0.4 N against a 64 N squeeze per pad; with PCM on, 12 at
+#: 30, 120 and 240. Chosen on that convergence, after the 30-iteration reference's 80.8% on
+#: Thingi10K had been seen (docs/decisions.md)
+REFERENCE_ITERATIONS = 120
 
 
 def references(fast: dict, grippers: list[str], ref_overrides: dict, names) -> dict[str, dict]:
+    def stronger(v: int) -> int:
+        return max(2 * int(v), REFERENCE_ITERATIONS)
+
     pos = fast["position_iterations"]
-    pos = {g: 2 * v for g, v in pos.items()} if isinstance(pos, dict) else 2 * pos
+    pos = {g: stronger(v) for g, v in pos.items()} if isinstance(pos, dict) else stronger(pos)
     finer = dict(fast, dt=fast["dt"] / 2, position_iterations=pos,
-                 default_position_iterations=2 * fast.get("default_position_iterations", 15),
+                 default_position_iterations=stronger(fast.get("default_position_iterations", 15)),
                  velocity_iterations=2 * fast["velocity_iterations"])
     independent = dict(finer, contact_offset=fast["contact_offset"] / 2, check_every=1, grip_hold=None)
     out = {"derived": finer,
