@@ -54,6 +54,31 @@ def test_throughput(tmp_path):
     assert "paper_job" not in d
 
 
+def test_evaluate_references_run_at_least_the_floor_of_position_iterations():
+    """Each reference runs twice the fast run's position iterations or REFERENCE_ITERATIONS,
+    whichever is more, per gripper and for the default; half the step and twice the velocity
+    iterations; the independent ones change only what they say (offset, stride, grip_hold, PCM)."""
+    import importlib.util
+
+    spec = importlib.util.spec_from_file_location("bench_evaluate_unit", REPO / "bench" / "perf" / "bench_evaluate.py")
+    be = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(be)
+    floor = be.REFERENCE_ITERATIONS
+    fast = dict(smoke_config()["evaluate"], position_iterations={"franka_panda": 40, "robotiq_2f85": floor},
+                default_position_iterations=15, velocity_iterations=2)
+    refs = be.references(fast, GRIPPERS, {}, be.REFERENCES)
+    assert list(refs) == list(be.REFERENCES)
+    for name, r in refs.items():
+        assert r["position_iterations"] == {"franka_panda": floor, "robotiq_2f85": 2 * floor}, name
+        assert r["default_position_iterations"] == floor and r["velocity_iterations"] == 4
+        assert math.isclose(r["dt"], fast["dt"] / 2)
+    assert refs["derived"]["pcm"] == fast["pcm"] and refs["derived"]["grip_hold"] == fast["grip_hold"]
+    for name, pcm in (("independent_pcm_on", True), ("independent_pcm_off", False)):
+        r = refs[name]
+        assert r["pcm"] == {g: pcm for g in GRIPPERS} and r["grip_hold"] is None and r["check_every"] == 1
+        assert math.isclose(r["contact_offset"], fast["contact_offset"] / 2)
+
+
 @pytest.mark.slow
 def test_evaluate(tmp_path):
     """One gripper's two grasps of the smoke object: the whole job (a fresh process) and the
