@@ -1062,8 +1062,8 @@ properties:
         x-unit: "s"
         x-source: >
           numerical, measured (bench/perf/bench_evaluate.py): 1/240 s (PyBullet's default step; SAPIEN 3's
-          is 0.01 s); the derived reference (half the step, twice the iterations, all else shared) agrees
-          on 99.4% of the default objects' 156 grasps per gripper
+          is 0.01 s), held to references at half the step and at least 120 position iterations (their
+          agreement with the labels: docs/validation.md, numerical invariance)
         description: The time step.
       solver:
         enum: [TGS, PGS]
