@@ -37,7 +37,7 @@ reads a finished run's stores instead, for the default set). Then, per object an
 
 ``--set KEY=VALUE`` overrides an evaluate setting of the fast run (the references are derived from
 it); ``--ref-set KEY=VALUE`` overrides a setting of every reference after that, for example
-``--ref-set position_iterations=100 --ref-set velocity_iterations=8`` to hold a run to a fixed,
+``--ref-set position_iterations=240 --ref-set velocity_iterations=8`` to hold a run to a fixed,
 stronger reference. ``--references`` picks which references run.
 
     python bench/bench_evaluate.py [--objects default thingi10k-clean] [--per-object 12]

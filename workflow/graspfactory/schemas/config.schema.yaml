@@ -1108,8 +1108,9 @@ properties:
           (three sizes, two widths, centred and 5 mm off, friction 0.4-1.0, 0.05-0.8 kg) none turns more
           than 3.0 degrees or creeps more than 2.8 mm, where at 15, 70 turned more than 5 degrees; 40 is
           the smallest count tried at which they stop turning (about 1.8 times the CPU time of 15). The
-          2F-85 (with PCM) has converged at 15: its boxes stay within 0.1 mm and 0.1 degrees, and more
-          iterations only scatter its force reading
+          2F-85 (with PCM) holds its boxes at 15 within 0.1 mm and 0.1 degrees; on the default objects'
+          grasps its labels do not converge with the count at this step (a few grasps flip between 15,
+          30 and 60: docs/decisions.md, 2026-12-25)
         description: >
           PhysX position iterations per step (the object and the hand; PhysX solves a contact at the larger
           of its two bodies' counts), one number for every gripper or one per gripper (others:
@@ -1119,7 +1120,7 @@ properties:
         minimum: 1
         default: 15
         x-unit: "- (iterations)"
-        x-source: "numerical: the count at which the 2F-85 has converged (see position_iterations)"
+        x-source: "numerical: the 2F-85's count (see position_iterations)"
         description: For grippers not named in position_iterations, and for scenes without a hand.
       velocity_iterations:
         type: integer
@@ -1127,9 +1128,9 @@ properties:
         default: 2
         x-unit: "- (iterations)"
         x-source: >
-          numerical, measured (bench/perf/bench_evaluate.py): 15/2 agrees on 99.4-100% with the derived
-          reference (30/4 at half the step) and a 100/8 reference at 1/480 s (PhysX's and SAPIEN 3's
-          default is 1)
+          numerical, measured (bench/perf/bench_evaluate.py; PhysX's and SAPIEN 3's default is 1): held to
+          references at 4 and half the step (their agreement: docs/validation.md, numerical invariance);
+          4 at the fast step glitched the 2F-85's grip on a bearing grasp (docs/decisions.md, 2026-12-25)
         description: PhysX velocity iterations per step (objects and hands).
       patch_radius:
         type: number
