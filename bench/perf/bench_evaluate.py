@@ -34,6 +34,11 @@ reads a finished run's stores instead, for the default set). Then, per object an
   What every reference shares with the fast run: the hand and object model (masses, friction,
   drive gains, the finger armature, which models the gearbox and is not a numerical setting), the
   protocol and the success criteria (``max_slip``, ``contact_grace``: what counts as holding).
+- **variants** (``--variants``, default all of :data:`VARIANTS`): the fast settings moved one at
+  a time (each gripper's position iterations times 2 and 4, twice the velocity iterations, half
+  the step), each simulated on the same grasps and held to the same references
+  (``variants_summary``, with the fast run's own row first): whether the fast labels would
+  converge by a cheaper step than the references', and at what cost.
 
 ``--set KEY=VALUE`` overrides an evaluate setting of the fast run (the references are derived from
 it); ``--ref-set KEY=VALUE`` overrides a setting of every reference after that, for example
@@ -88,6 +93,26 @@ REFERENCES = ("derived", "independent_pcm_on", "independent_pcm_off")
 #: 30, 120 and 240. Chosen on that convergence, after the 30-iteration reference's 80.8% on
 #: Thingi10K had been seen (docs/decisions.md)
 REFERENCE_ITERATIONS = 120
+
+
+#: the fast settings moved one at a time (each gripper's position iterations times 2 and 4, twice
+#: the velocity iterations, half the step), simulated on the same grasps and held to the same
+#: references: whether the fast labels would converge by any one cheaper step than the references'
+VARIANTS = ("position_x2", "position_x4", "velocity_x2", "half_step")
+
+
+def variants(fast: dict, names) -> dict[str, dict]:
+    pos = fast["position_iterations"]
+
+    def times(k: int):
+        return {g: k * int(v) for g, v in pos.items()} if isinstance(pos, dict) else k * int(pos)
+    out = {"position_x2": dict(fast, position_iterations=times(2),
+                               default_position_iterations=2 * fast.get("default_position_iterations", 15)),
+           "position_x4": dict(fast, position_iterations=times(4),
+                               default_position_iterations=4 * fast.get("default_position_iterations", 15)),
+           "velocity_x2": dict(fast, velocity_iterations=2 * fast["velocity_iterations"]),
+           "half_step": dict(fast, dt=fast["dt"] / 2)}
+    return {k: v for k, v in out.items() if k in names}
 
 
 def references(fast: dict, grippers: list[str], ref_overrides: dict, names) -> dict[str, dict]:
@@ -156,7 +181,8 @@ def whole_job(res: Path, oid: str, gname: str, params: dict, n: int, seed: int,
     return wall, (r1.ru_utime - r0.ru_utime) + (r1.ru_stime - r0.ru_stime), store
 
 
-def bench_set(set_name: str, args, cfg: dict, refs: dict[str, dict], checkpoint=lambda rows: None) -> tuple[list[dict], dict]:
+def bench_set(set_name: str, args, cfg: dict, refs: dict[str, dict], checkpoint=lambda rows: None,
+              fast_variants: dict[str, dict] | None = None) -> tuple[list[dict], dict]:
     fast = cfg["evaluate"]
     root = (OUT / "smoke" if args.smoke else OUT) / "evaluate_objects" / set_name
     if args.results and set_name == "default":
@@ -210,6 +236,7 @@ def bench_set(set_name: str, args, cfg: dict, refs: dict[str, dict], checkpoint=
                    # beyond the job's simulations (K per grasp, each about as long as the nominal one)
                    "job_overhead_s": job_s - k_trials * sim_s, "job_overhead_cpu_s": job_cpu - k_trials * sim_cpu, "job_labels_match": match, "success_rate": float(ok_fast.mean()),
                    "max_mean_contact_force": float(np.nanmax([x.mean_contact_force for x in lab_fast]))}
+            ref_ok = {}
             for rname, rparams in refs.items():
                 t, c = time.perf_counter(), time.process_time()
                 lab = evaluate_grasps(obj, gripper, P, W, rparams, workers=1)
@@ -220,11 +247,52 @@ def bench_set(set_name: str, args, cfg: dict, refs: dict[str, dict], checkpoint=
                 row[f"{rname}_success_rate"] = float(ok.mean())
                 row[f"{rname}_max_mean_contact_force"] = float(np.nanmax([x.mean_contact_force for x in lab]))
                 row[f"{rname}_disagree"] = [int(i) for i in np.nonzero(ok != ok_fast)[0]]
+                ref_ok[rname] = ok
+            for vname, vparams in (fast_variants or {}).items():
+                c = time.process_time()
+                lab = evaluate_grasps(obj, gripper, P, W, vparams, workers=1)
+                cpu = time.process_time() - c
+                ok = np.array([x.success for x in lab])
+                v = {"cpu_s": cpu, "success_rate": float(ok.mean()),
+                     "max_mean_contact_force": float(np.nanmax([x.mean_contact_force for x in lab])),
+                     "differs_from_fast": [int(i) for i in np.nonzero(ok != ok_fast)[0]]}
+                for rname, rok in ref_ok.items():
+                    v[f"{rname}_agreement"] = float(np.mean(ok == rok))
+                    v[f"{rname}_disagree"] = [int(i) for i in np.nonzero(ok != rok)[0]]
+                row.setdefault("variants", {})[vname] = v
             print(f"  [{set_name}] {gname} {oid}: {n} grasps, sim {n / sim_s:.1f}/s, whole job {job_s:.1f} s; "
                   + ", ".join(f"{r} {row[f'{r}_agreement']:.2f}" for r in refs), file=sys.stderr, flush=True)
             rows.append(row)
             checkpoint(rows)
     return rows, {"objects": ids, "prepare_s": prep, "results": str(res)}
+
+
+def summarise_variants(rows: list[dict], refs) -> list[dict]:
+    """Per set, gripper and setting (the fast run itself first, then each variant): the grasps'
+    agreement with each reference, CPU-s per grasp (simulation alone), the largest mean grip."""
+    out = []
+    for key in sorted({(r["set"], r["gripper"]) for r in rows}):
+        sel = [r for r in rows if (r["set"], r["gripper"]) == key and r["grasps"] and "variants" in r]
+        if not sel:
+            continue
+        tot = sum(r["grasps"] for r in sel)
+        fast = {"set": key[0], "gripper": key[1], "variant": "fast", "grasps": tot,
+                "cpu_s_per_grasp": sum(r["sim_cpu_s"] for r in sel) / tot,
+                "success_rate": sum(r["success_rate"] * r["grasps"] for r in sel) / tot,
+                "max_mean_contact_force": max(r["max_mean_contact_force"] for r in sel), "differs_from_fast": 0}
+        for rname in refs:
+            fast[f"{rname}_agreement"] = sum(r[f"{rname}_agreement"] * r["grasps"] for r in sel) / tot
+        out.append(fast)
+        for vname in sel[0]["variants"]:
+            v = {"set": key[0], "gripper": key[1], "variant": vname, "grasps": tot,
+                 "cpu_s_per_grasp": sum(r["variants"][vname]["cpu_s"] for r in sel) / tot,
+                 "success_rate": sum(r["variants"][vname]["success_rate"] * r["grasps"] for r in sel) / tot,
+                 "max_mean_contact_force": max(r["variants"][vname]["max_mean_contact_force"] for r in sel),
+                 "differs_from_fast": sum(len(r["variants"][vname]["differs_from_fast"]) for r in sel)}
+            for rname in refs:
+                v[f"{rname}_agreement"] = sum(r["variants"][vname][f"{rname}_agreement"] * r["grasps"] for r in sel) / tot
+            out.append(v)
+    return out
 
 
 def summarise(rows: list[dict], refs) -> list[dict]:
@@ -260,6 +328,9 @@ def main(argv: list[str] | None = None):
                     help="default, or thingi10k-FOLDER for a folder of thingi10k-defects (clean, complex, ...)")
     ap.add_argument("--per-object", type=int, default=12, help="grasps per object and gripper")
     ap.add_argument("--max-objects", type=int, default=10, help="objects of a thingi10k set (evenly spaced)")
+    ap.add_argument("--variants", nargs="+", default=None, choices=[*VARIANTS, "none"],
+                    help=f"the fast settings moved one at a time; default: all ({', '.join(VARIANTS)}); "
+                         "with --smoke, half_step")
     ap.add_argument("--references", nargs="+", default=None, choices=list(REFERENCES),
                     help=f"default: all ({', '.join(REFERENCES)}); with --smoke, derived")
     ap.add_argument("--results", default=None, help="a finished run's results/ for the default set (no preparation)")
@@ -288,8 +359,10 @@ def main(argv: list[str] | None = None):
         args.objects, args.results = ["default"], str(smoke_results())
         args.per_object = min(args.per_object, 2)
         args.references = args.references or ["derived"]
+        args.variants = args.variants or ["half_step"]
     args.references = args.references or list(REFERENCES)
     refs = references(cfg["evaluate"], list(cfg["grippers"]), ref_overrides, args.references)
+    fast_variants = variants(cfg["evaluate"], [] if args.variants == ["none"] else (args.variants or VARIANTS))
     code = {"commit": _git("rev-parse", "HEAD"),
             "workflow_uncommitted": _git("status", "--porcelain", "--", "workflow").splitlines(),
             "decompose_last_commit": _git("log", "-1", "--format=%h %s", "--", "workflow/graspfactory/physics/decompose.py"),
@@ -298,7 +371,8 @@ def main(argv: list[str] | None = None):
     for set_name in args.objects:
         # the rows so far, after each object, in <name>.partial.json (a long run stopped early keeps them)
         r, info = bench_set(set_name, args, cfg, refs, lambda new, done=list(rows): partial.append(write_json(
-            f"{args.name}.partial", {"rows": done + new, "code": code, "fast": cfg["evaluate"], "references": refs}, args)))
+            f"{args.name}.partial", {"rows": done + new, "code": code, "fast": cfg["evaluate"], "references": refs}, args)),
+            fast_variants)
         rows += r
         sets[set_name] = info
     cols = ["set", "gripper", "object", "grasps", "hulls", "sim_per_s", "sim_per_cpu_s", "whole_job_per_s",
@@ -306,11 +380,17 @@ def main(argv: list[str] | None = None):
             "success_rate"] + [f"{r}_agreement" for r in refs]
     print(table([r for r in rows if r["grasps"]], cols))
     summary = summarise(rows, refs)
+    by_variant = summarise_variants(rows, refs)
     print()
     print(table(summary, ["set", "gripper", "objects", "grasps", "sim_per_s", "sim_per_cpu_s", "whole_job_per_s",
                           "whole_job_per_cpu_s", "job_overhead_s_mean",
                           "success_rate"] + [f"{r}_agreement" for r in refs] + [f"{r}_per_s" for r in refs]))
-    print("json:", write_json(args.name, {"rows": rows, "summary": summary, "fast": cfg["evaluate"], "references": refs,
+    if by_variant:
+        print()
+        print(table(by_variant, ["set", "gripper", "variant", "grasps", "cpu_s_per_grasp", "success_rate",
+                                 "max_mean_contact_force", "differs_from_fast"] + [f"{r}_agreement" for r in refs]))
+    print("json:", write_json(args.name, {"rows": rows, "summary": summary, "variants_summary": by_variant,
+                                          "variants": fast_variants, "fast": cfg["evaluate"], "references": refs,
                                           "sets": sets, "per_object": args.per_object, "code": code,
                                           "note": "whole_job: `graspfactory stage evaluate` in a fresh process, --threads 1, "
                                                   "per_object grasps: start-up, loading, labels, recording "

@@ -98,6 +98,16 @@ def test_evaluate(tmp_path):
     (s,) = d["summary"]
     assert (s["objects"], s["grasps"], s["jobs_whose_labels_differ"]) == (1, 2, 0)
     assert d["per_object"] == 2 and d["sets"]["default"]["objects"] == [SMOKE_OBJECT]
+    # the smoke's one variant (half the step) on the same grasps, held to the same reference
+    assert list(d["variants"]) == ["half_step"] and math.isclose(d["variants"]["half_step"]["dt"], d["fast"]["dt"] / 2)
+    v = r["variants"]["half_step"]
+    assert positive(v["cpu_s"]) and unit(v["success_rate"]) and unit(v["derived_agreement"])
+    assert math.isclose(v["derived_agreement"], 1 - len(v["derived_disagree"]) / 2)
+    assert all(0 <= i < 2 for i in v["differs_from_fast"])
+    fast_row, var_row = d["variants_summary"]
+    assert (fast_row["variant"], var_row["variant"], fast_row["grasps"], var_row["grasps"]) == ("fast", "half_step", 2, 2)
+    assert fast_row["derived_agreement"] == s["derived_agreement"] and fast_row["differs_from_fast"] == 0
+    assert var_row["differs_from_fast"] == len(v["differs_from_fast"])
     assert not list(tmp_path.glob("*.partial.json"))
 
 
