@@ -408,19 +408,28 @@ def slurm_run(slurm_run_started):
 STAMP_FIELDS = {"commit", "dirty", "machine", "cores", "date", "command", "smoke"}
 
 
+def bench_module(relpath: str):
+    """The module ``bench/<relpath>``, loaded afresh (the benches are scripts, not a package),
+    registered in ``sys.modules`` under ``benchmod_<stem>`` as an imported module is; the caller
+    may pop it."""
+    import importlib.util
+
+    path = REPO / "bench" / relpath
+    name = "benchmod_" + path.stem
+    spec = importlib.util.spec_from_file_location(name, path)
+    module = importlib.util.module_from_spec(spec)
+    sys.modules[name] = module
+    spec.loader.exec_module(module)
+    return module
+
+
 def run_bench(relpath: str, argv: list[str], out: Path) -> dict:
     """Run the bench ``bench/<relpath>`` in this process (its ``main(argv)``, with ``--smoke --out
     OUT`` added), and return the one JSON it wrote there, its stamp checked: every field, the smoke
     flag set, the command the one given. The caller checks the rows."""
-    import importlib.util
-
-    path = REPO / "bench" / relpath
-    name = "bench_smoke_" + path.stem
-    spec = importlib.util.spec_from_file_location(name, path)
-    module = importlib.util.module_from_spec(spec)
-    sys.modules[name] = module
+    name = "benchmod_" + Path(relpath).stem
     try:
-        spec.loader.exec_module(module)
+        module = bench_module(relpath)
         before = set(out.glob("*.json")) if out.exists() else set()
         module.main([*argv, "--smoke", "--out", str(out)])
     finally:

@@ -101,28 +101,24 @@ REFERENCE_ITERATIONS = 120
 VARIANTS = ("position_x2", "position_x4", "velocity_x2", "half_step")
 
 
-def variants(fast: dict, names) -> dict[str, dict]:
+def _positions(fast: dict, f) -> dict:
+    """``fast`` with ``f`` applied to every position-iteration count (each gripper's, or the one
+    for all, and the default)."""
     pos = fast["position_iterations"]
+    pos = {g: f(int(v)) for g, v in pos.items()} if isinstance(pos, dict) else f(int(pos))
+    return dict(fast, position_iterations=pos, default_position_iterations=f(int(fast.get("default_position_iterations", 15))))
 
-    def times(k: int):
-        return {g: k * int(v) for g, v in pos.items()} if isinstance(pos, dict) else k * int(pos)
-    out = {"position_x2": dict(fast, position_iterations=times(2),
-                               default_position_iterations=2 * fast.get("default_position_iterations", 15)),
-           "position_x4": dict(fast, position_iterations=times(4),
-                               default_position_iterations=4 * fast.get("default_position_iterations", 15)),
+
+def variants(fast: dict, names) -> dict[str, dict]:
+    out = {"position_x2": _positions(fast, lambda v: 2 * v),
+           "position_x4": _positions(fast, lambda v: 4 * v),
            "velocity_x2": dict(fast, velocity_iterations=2 * fast["velocity_iterations"]),
            "half_step": dict(fast, dt=fast["dt"] / 2)}
     return {k: v for k, v in out.items() if k in names}
 
 
 def references(fast: dict, grippers: list[str], ref_overrides: dict, names) -> dict[str, dict]:
-    def stronger(v: int) -> int:
-        return max(2 * int(v), REFERENCE_ITERATIONS)
-
-    pos = fast["position_iterations"]
-    pos = {g: stronger(v) for g, v in pos.items()} if isinstance(pos, dict) else stronger(pos)
-    finer = dict(fast, dt=fast["dt"] / 2, position_iterations=pos,
-                 default_position_iterations=stronger(fast.get("default_position_iterations", 15)),
+    finer = dict(_positions(fast, lambda v: max(2 * v, REFERENCE_ITERATIONS)), dt=fast["dt"] / 2,
                  velocity_iterations=2 * fast["velocity_iterations"])
     independent = dict(finer, contact_offset=fast["contact_offset"] / 2, check_every=1, grip_hold=None)
     out = {"derived": finer,
@@ -276,21 +272,19 @@ def summarise_variants(rows: list[dict], refs) -> list[dict]:
         if not sel:
             continue
         tot = sum(r["grasps"] for r in sel)
-        fast = {"set": key[0], "gripper": key[1], "variant": "fast", "grasps": tot,
-                "cpu_s_per_grasp": sum(r["sim_cpu_s"] for r in sel) / tot,
-                "success_rate": sum(r["success_rate"] * r["grasps"] for r in sel) / tot,
-                "max_mean_contact_force": max(r["max_mean_contact_force"] for r in sel), "differs_from_fast": 0}
-        for rname in refs:
-            fast[f"{rname}_agreement"] = sum(r[f"{rname}_agreement"] * r["grasps"] for r in sel) / tot
-        out.append(fast)
-        for vname in sel[0]["variants"]:
+        # the fast run's own figures, read as one more variant of each row
+        runs = [{"fast": {"cpu_s": r["sim_cpu_s"], "success_rate": r["success_rate"],
+                          "max_mean_contact_force": r["max_mean_contact_force"], "differs_from_fast": [],
+                          **{f"{n}_agreement": r[f"{n}_agreement"] for n in refs}}, **r["variants"]} for r in sel]
+        for vname in runs[0]:
+            vs = [run[vname] for run in runs]
             v = {"set": key[0], "gripper": key[1], "variant": vname, "grasps": tot,
-                 "cpu_s_per_grasp": sum(r["variants"][vname]["cpu_s"] for r in sel) / tot,
-                 "success_rate": sum(r["variants"][vname]["success_rate"] * r["grasps"] for r in sel) / tot,
-                 "max_mean_contact_force": max(r["variants"][vname]["max_mean_contact_force"] for r in sel),
-                 "differs_from_fast": sum(len(r["variants"][vname]["differs_from_fast"]) for r in sel)}
+                 "cpu_s_per_grasp": sum(x["cpu_s"] for x in vs) / tot,
+                 "success_rate": sum(x["success_rate"] * r["grasps"] for x, r in zip(vs, sel)) / tot,
+                 "max_mean_contact_force": max(x["max_mean_contact_force"] for x in vs),
+                 "differs_from_fast": sum(len(x["differs_from_fast"]) for x in vs)}
             for rname in refs:
-                v[f"{rname}_agreement"] = sum(r["variants"][vname][f"{rname}_agreement"] * r["grasps"] for r in sel) / tot
+                v[f"{rname}_agreement"] = sum(x[f"{rname}_agreement"] * r["grasps"] for x, r in zip(vs, sel)) / tot
             out.append(v)
     return out
 

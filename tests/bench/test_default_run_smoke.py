@@ -47,14 +47,9 @@ def test_default_run(tmp_path):
 
 
 def _bench_module():
-    import importlib.util
+    from conftest import bench_module
 
-    from conftest import REPO
-
-    spec = importlib.util.spec_from_file_location("bench_default_run_unit", REPO / "bench" / "perf" / "bench_default_run.py")
-    module = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(module)
-    return module
+    return bench_module("perf/bench_default_run.py")
 
 
 def test_the_learned_baselines_training_is_summarised_per_seed(tmp_path):

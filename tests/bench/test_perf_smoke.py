@@ -10,7 +10,7 @@ import math
 import sys
 
 import pytest
-from conftest import REPO, run_bench
+from conftest import REPO, bench_module, run_bench
 
 sys.path.insert(0, str(REPO / "bench"))  # as the benches do
 from _common import SMOKE_OBJECT, SMOKE_OVERRIDES, smoke_config  # noqa: E402
@@ -58,11 +58,7 @@ def test_evaluate_references_run_at_least_the_floor_of_position_iterations():
     """Each reference runs twice the fast run's position iterations or REFERENCE_ITERATIONS,
     whichever is more, per gripper and for the default; half the step and twice the velocity
     iterations; the independent ones change only what they say (offset, stride, grip_hold, PCM)."""
-    import importlib.util
-
-    spec = importlib.util.spec_from_file_location("bench_evaluate_unit", REPO / "bench" / "perf" / "bench_evaluate.py")
-    be = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(be)
+    be = bench_module("perf/bench_evaluate.py")
     floor = be.REFERENCE_ITERATIONS
     fast = dict(smoke_config()["evaluate"], position_iterations={"franka_panda": 40, "robotiq_2f85": floor},
                 default_position_iterations=15, velocity_iterations=2)

@@ -11,7 +11,7 @@ import sys
 
 import pytest
 
-from conftest import REPO, run_bench
+from conftest import REPO, bench_module, run_bench
 
 from graspfactory.physics.labels import FAILURES
 
@@ -106,12 +106,9 @@ def test_failure_modes(tmp_path):
 def test_failure_modes_name_each_failed_trials_phase():
     """A trial that started in the part fails at the start, the others in the phase they failed in
     (counted by reason and phase; held trials are not counted)."""
-    import importlib.util
     from types import SimpleNamespace as O
 
-    spec = importlib.util.spec_from_file_location("fm", REPO / "bench/studies/bench_failure_modes.py")
-    fm = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(fm)
+    fm = bench_module("studies/bench_failure_modes.py")
     out = lambda ok, f="none", ph=-1: O(success=ok, failure=f, failure_phase=ph, slip_rotation=0.01,  # noqa: E731
                                         motion_closing_angular=0.0)
     labels = [O(probability=0.5, outcomes=[out(True), out(False, "initial_collision", 0)]),

@@ -4,22 +4,18 @@ commit hash outside the decisions page and the results' provenance, every bench 
 
 from __future__ import annotations
 
-import importlib.util
 import re
 import subprocess
 import sys
 
 import pytest
-from conftest import REPO
+from conftest import REPO, bench_module
 
 HASH = re.compile(r"\b(?=[0-9a-f]*[a-f])(?=[0-9a-f]*[0-9])[0-9a-f]{7,40}\b")
 
 
 def _render_docs():
-    spec = importlib.util.spec_from_file_location("render_docs", REPO / "bench" / "render_docs.py")
-    module = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(module)
-    return module
+    return bench_module("render_docs.py")
 
 
 def test_readme_is_a_door():

@@ -5,13 +5,12 @@ configuration page (bench/_config_page.py) covers every setting."""
 
 from __future__ import annotations
 
-import importlib.util
 import re
 import sys
 
 import pytest
 import yaml
-from conftest import REPO
+from conftest import REPO, bench_module
 from graspfactory.config import CONFIG_SCHEMA, load_config, load_schema, validate
 
 SCHEMA = load_schema(CONFIG_SCHEMA)
@@ -135,14 +134,10 @@ def test_extension_keywords_do_not_change_validation():
 
 
 def test_the_configuration_page_covers_every_setting():
-    spec = importlib.util.spec_from_file_location("_config_page_test", REPO / "bench" / "_config_page.py")
-    module = importlib.util.module_from_spec(spec)
-    sys.modules[spec.name] = module
     try:
-        spec.loader.exec_module(module)
-        page = module.render_configuration()
+        page = bench_module("_config_page.py").render_configuration()
     finally:
-        sys.modules.pop(spec.name, None)
+        sys.modules.pop("benchmod__config_page", None)
     anchors = re.findall(r"^### `([\w.]+)` \{ #([\w.]+) \}$", page, re.MULTILINE)
     assert [a for a, _ in anchors] == [b for _, b in anchors]
     assert sorted(a for a, _ in anchors) == sorted(IDS)

@@ -318,7 +318,6 @@ def _dispatch(args) -> int:
         from pathlib import Path
 
         from .dataset.show import write_frames_png
-        from .errors import InputError
         from .physics.record import read_recording
 
         out = args.out or str(Path(args.recording).with_suffix("")) + f".grasp-{args.grasp}.png"
@@ -336,7 +335,6 @@ def _dispatch(args) -> int:
         return EXIT_OK
     if c == "show":
         from .dataset.show import show
-        from .errors import InputError
 
         size = _png_size(args.size)
         gripper = _gripper(args.gripper) if args.gripper else None
