@@ -431,3 +431,60 @@ def test_evaluate_grasps_with_the_table_the_object_stood_on_and_its_audit(tmp_pa
     np.savez(tmp_path / "bad.npz", poses=pose[None], support=np.array([0.0, 0.0, 2.0, 0.0]))
     with pytest.raises(ValueError, match=r"bad.npz: support normals must be unit vectors"):
         read_grasp_file(tmp_path / "bad.npz", panda.max_width)
+
+
+def test_soft_pads_hold_a_face_grasp(panda, params):
+    """Soft pads (evaluate.pad_model soft): the pads' boxes frictionless, their friction a drive
+    from a shapeless link on each pad to the part; a face grasp on the box holds as with the box
+    pads, and the drives carried the grip (their last lever, a face's, the uniform pad's)."""
+    import sapien
+
+    from graspfactory.physics.engines import sapien as engine
+    from graspfactory.physics.hand import pad_model
+    from graspfactory.physics.pads import uniform_rectangle_lever
+
+    p = dict(params, pad_model="soft")
+    o = simulate(box_model(), panda, face_grasp(panda, 0.05), 0.05, p, protocol_for(p, panda))
+    assert o.success, o
+    hand = engine.build_hand(engine.new_scene(p), panda, np.eye(4), 0.08, p)
+    assert [a.name for a in hand.anchors] == ["friction_left_finger", "friction_right_finger"]
+    assert all(not a.get_collision_shapes() for a in hand.anchors)
+    assert all(sh.physical_material.static_friction == 0.0 for sh in hand.pad_shapes)
+    rest = [sh for lk in hand.links.values() for sh in lk.get_collision_shapes() if sh not in hand.pad_shapes]
+    assert rest and all(sh.physical_material.static_friction == pytest.approx(2 * p["friction"]) for sh in rest)
+    with pytest.raises(ValueError, match="pad_tiles"):
+        pad_model(dict(p, pad_tiles=[2, 2]), panda)
+    # a world's drives after a face grasp's closing: the face's lever
+    from graspfactory.physics.robust import NOMINAL
+
+    world = engine._World(box_model(), panda, face_grasp(panda, 0.05), 0.05, p, NOMINAL, False)
+    for _ in range(240):
+        for j in world.hand.fingers:
+            j.set_drive_target(0.0)
+        world.soft.update(world.scene)
+        world.scene.step()
+    half_w, half_l = panda.spec["pad"]["width"] / 2, panda.spec["pad"]["length"] / 2
+    assert world.soft.levers == pytest.approx([uniform_rectangle_lever(half_w, half_l)] * 2, rel=0.01)
+    assert isinstance(world.soft.drives[0].parent, sapien.physx.PhysxArticulationLinkComponent)
+
+
+def test_soft_pads_friction_is_the_drives(panda, params, monkeypatch):
+    """With soft pads the pads' boxes and the part are frictionless: drives limited to 0 let a
+    face grasp drop a box that touches the pads only (12 mm tall, under the pads' 18.5 mm; the
+    Panda's finger below its pad is flush with it and grips a taller part with its own, rigid
+    friction), which the drives hold."""
+    from graspfactory.physics.engines import sapien as engine
+
+    p = dict(params, pad_model="soft")
+    update = engine.SoftFriction.update
+
+    def frictionless(self, scene):
+        self.mu = 0.0
+        update(self, scene)
+
+    small = box_model((0.05, 0.03, 0.012), mass=0.1)
+    held = simulate(small, panda, face_grasp(panda, 0.05), 0.05, p, protocol_for(p, panda))
+    assert held.success, held
+    monkeypatch.setattr(engine.SoftFriction, "update", frictionless)
+    o = simulate(small, panda, face_grasp(panda, 0.05), 0.05, p, protocol_for(p, panda))
+    assert not o.success and o.failure in ("lost", "slipped", "no_contact"), o

@@ -29,6 +29,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from ..errors import ConfigError
 from ..grippers import Gripper
 from .protocol import AXES, VIRTUAL, bar_radius, finger_force_limit, per_gripper, world_from_gripper_start
 
@@ -164,6 +165,17 @@ def pad_tiles(params: dict, gripper: Gripper) -> tuple[int, int]:
         return (1, 1)
     n_width, n_length = per_gripper(params, "pad_tiles", gripper.name)
     return int(n_width), int(n_length)
+
+
+def pad_model(params: dict, gripper: Gripper) -> str:
+    """``evaluate.pad_model`` for ``gripper``: "box" (the engine's friction on the pad's box) or
+    "soft" (one soft-finger contact at the patch, ``physics.pads``); "box" where the params
+    predate the setting (labels stored before it)."""
+    model = str(params.get("pad_model", "box"))
+    if model == "soft" and pad_tiles(params, gripper) != (1, 1):
+        raise ConfigError(f"evaluate.pad_model soft needs pad_tiles [1, 1] for {gripper.name}, "
+                         f"not {list(pad_tiles(params, gripper))}")
+    return model
 
 
 #: how far each tile reaches over an inner seam into its neighbour, as a share of its own size:

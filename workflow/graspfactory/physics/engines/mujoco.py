@@ -48,8 +48,9 @@ from dataclasses import dataclass
 import numpy as np
 from scipy.spatial.transform import Rotation
 
+from ...errors import ConfigError
 from ...grippers import Gripper
-from ..hand import HandModel, hand_model, link_boxes, start_positions
+from ..hand import HandModel, hand_model, link_boxes, pad_model, start_positions
 from ..protocol import (BatchRun, Check, ObjectModel, Outcome, finger_force_limit, open_width,
                         world_from_gripper_start)
 from ..robust import NOMINAL, apply
@@ -105,6 +106,14 @@ def _contact_sensor(spec, name: str, objtype, objname: str, data: tuple, reduce:
                     reftype=mujoco.mjtObj.mjOBJ_BODY, refname="object", intprm=[bits, reduce, 1])
 
 
+def _refuse_soft_pads(params: dict, gripper: Gripper) -> None:
+    """Soft pads (``evaluate.pad_model`` soft) are not built here: a config error (which the
+    evaluate stage does not take for the object's), raised before any model is compiled."""
+    if pad_model(params, gripper) == "soft":
+        raise ConfigError("evaluate.pad_model soft is built in the SAPIEN engine only so far; MuJoCo and MJX "
+                         "build pad_model box (docs/decisions.md, 2026-12-25)")
+
+
 def model_spec(obj: ObjectModel, gripper: Gripper, params: dict, sensors: bool = True, dummy_parts: int = 0):
     """The hand (:func:`~..hand.hand_model`, built open to ``max_width``: each world sets its palm's
     offset, its start and its finger drives' force range) and the object (at the origin; each world
@@ -116,6 +125,7 @@ def model_spec(obj: ObjectModel, gripper: Gripper, params: dict, sensors: bool =
     centre of mass and inertia are set from the part, explicitly) and colliding as the parts do, so
     that it is in the same geom pairs but never touches the hand. The MJX engine pads objects
     with them to a shape class's number of parts (so that one compile serves many objects)."""
+    _refuse_soft_pads(params, gripper)
     import mujoco
 
     mj = settings(params)
@@ -350,6 +360,7 @@ def setup(obj: ObjectModel, gripper: Gripper, poses: np.ndarray, widths: np.ndar
     :func:`model_spec`'s."""
     n = len(poses)
     trials = trials if trials is not None else [NOMINAL] * n
+    _refuse_soft_pads(params, gripper)  # before the compile: a config error, not the object's
     try:
         m = model_spec(obj, gripper, params, sensors, dummy_parts).compile()
     except ValueError as e:

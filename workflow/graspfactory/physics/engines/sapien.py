@@ -42,7 +42,8 @@ import sapien.physx as px
 from scipy.spatial.transform import Rotation
 
 from ...grippers import Gripper
-from ..hand import LINK_INERTIA, VIRTUAL_MASS, HandModel, hand_model
+from ..hand import LINK_INERTIA, VIRTUAL_MASS, HandModel, hand_model, pad_model
+from ..pads import SoftPad
 from ..protocol import (VIRTUAL, BatchRun, Check, ObjectModel, Outcome, open_width, per_gripper, principal_inertia,
                         world_from_gripper_start)
 from ..robust import NOMINAL, apply
@@ -196,7 +197,8 @@ def add_object(scene: sapien.Scene, obj: ObjectModel, world_from_object: np.ndar
     the parts set), enough for a marginal trial of an object simulated on its exact surface to end
     otherwise with other parts (measured on the bearing: a trial of 2 of the Panda's 24 grasps and
     of 5 of the 2F-85's ended otherwise when its 8 parts were swapped for 32)."""
-    mat = px.PhysxMaterial(params["friction"], params["friction"], 0.0)
+    mu = 0.0 if params.get("pad_model", "box") == "soft" else params["friction"]
+    mat = px.PhysxMaterial(mu, mu, 0.0)  # soft pads: see build_hand
     body = px.PhysxRigidDynamicComponent()
     for shape in object_shapes(obj, mat, params):
         shape.set_density(obj.density)  # overridden below; PhysX needs a positive one to add the body
@@ -230,6 +232,10 @@ class Hand:
     kind: str
     reach: float = float("inf")  # m: no hand point is ever farther from the pivot (virtual x, y, z)
     model: HandModel | None = None  # the description it was built from
+    # soft pads: each pad's box shape (its contacts carry the normal force) and the shapeless link
+    # fixed to its pad link that its friction drive hangs from (left, right)
+    pad_shapes: list | None = None
+    anchors: list | None = None
 
 
 #: m (prismatic) or rad (revolute): PhysX's limits for a joint the description leaves unlimited
@@ -265,7 +271,13 @@ def build_hand(scene: sapien.Scene, gripper: Gripper, world_from_gripper: np.nda
     """The hand (:func:`~..hand.hand_model`) at its start pose, fingers open to ``width``, the
     palm (the gripper base) at ``world_from_gripper``."""
     desc = hand_model(gripper, width, params)
-    mat = px.PhysxMaterial(params["friction"], params["friction"], 0.0)
+    soft = pad_model(params, gripper) == "soft"
+    mu = float(params["friction"])
+    # soft pads: the part's material and the pads' boxes are frictionless (the pads' friction is
+    # their drives', SoftFriction); PhysX averages two materials' coefficients (SAPIEN sets no
+    # combine mode), so every other hand shape gets 2 mu, which with the part's 0 is mu
+    mat = px.PhysxMaterial(2 * mu, 2 * mu, 0.0) if soft else px.PhysxMaterial(mu, mu, 0.0)
+    pad_mat = px.PhysxMaterial(0.0, 0.0, 0.0) if soft else mat
     builder = scene.create_articulation_builder()
     built = {None: _link(builder, None, "root", "root", None, None, None)}  # the fixed base
     for lk in desc.links:
@@ -275,9 +287,14 @@ def build_hand(scene: sapien.Scene, gripper: Gripper, world_from_gripper: np.nda
         else:
             poses, limits = _joint_poses(j), [list(j.limits) if j.limits is not None else [-FREE_LIMIT, FREE_LIMIT]]
         b = built[lk.name] = _link(builder, built[lk.parent], lk.name, j.type, *poses, limits, lk.mass, lk.inertia)
-        for box in lk.boxes:
+        for k, box in enumerate(lk.boxes):
             pose = sapien.Pose(box.center) if box.rotation is None else to_pose(_frame(box.rotation, box.center))
-            b.add_box_collision(pose, box.half, material=mat)
+            pad_box = lk.name in desc.pads and k == 0  # the pad's own box comes first (hand.link_boxes)
+            b.add_box_collision(pose, box.half, material=pad_mat if pad_box else mat)
+        if soft and lk.name in desc.pads:
+            # the friction drive's anchor: a link without shapes fixed to the pad (a PhysX joint
+            # disables collision between the two bodies it joins, so it cannot join the pad's)
+            _link(builder, b, f"friction_{lk.name}", "fixed", sapien.Pose(), sapien.Pose(), None)
     art_entities = builder.build_entities(fix_root_link=True)
     for e in art_entities:
         scene.add_entity(e)
@@ -335,7 +352,92 @@ def build_hand(scene: sapien.Scene, gripper: Gripper, world_from_gripper: np.nda
             else:
                 d = np.linalg.norm(pts, axis=1).max() + (0.0 if name == "palm" else travel)
             reach = max(reach, d)
-    return Hand(art, virtual, fingers, [links[n] for n in desc.pads], links, desc.kind, float(reach), desc)
+    pads = [links[n] for n in desc.pads]
+    pad_shapes = [p.get_collision_shapes()[0] for p in pads] if soft else None
+    anchors = [links[f"friction_{n}"] for n in desc.pads] if soft else None
+    return Hand(art, virtual, fingers, pads, links, desc.kind, float(reach), desc, pad_shapes, anchors)
+
+
+#: soft pads' drives: damping along the face (N s/m) and about its normal (N m s/rad), against a
+#: relative velocity of 0. Numerical: large, so that a part the friction holds creeps slower than
+#: 1e-4 m/s and 1e-3 rad/s at the drives' limits (bench/studies/bench_anchors.py, pads soft)
+SOFT_DAMPING = (1e6, 1e3)
+
+
+class SoftFriction:
+    """Soft pads (``evaluate.pad_model`` soft) in PhysX: each pad's friction a D6 drive from its
+    anchor link to the part, at the centre of the pad's patch (:class:`~..pads.SoftPad`), x along
+    the pad's normal: velocity drives (target 0) along the face limited to mu N and about the
+    normal limited to mu N r_t, N the normal force the pad's box (``shapes``) carried on the last
+    step. :meth:`update` sets them; call it before every step. ``turns``: each pad's drive frame
+    in its anchor's (x into the pad). Each axis is limited on its own (PhysX's D6 drives), so a
+    slide along the face's diagonal is resisted up to sqrt(2) mu N, and a slide and a twist
+    together are not held to one limit surface: known, not yet mended."""
+
+    def __init__(self, body, pads: list, shapes: list, anchors: list, turns: list, mu: float, dt: float):
+        self.pads, self.body, self.shapes, self.anchors, self.turn = pads, body, shapes, anchors, turns
+        self.mu, self.dt = float(mu), float(dt)
+        self.drives = []
+        for anchor in self.anchors:
+            d = px.PhysxDriveComponent(body)
+            d.set_parent(anchor)
+            body.entity.add_component(d)
+            d.set_limit_twist(-np.inf, np.inf)  # SAPIEN limits it to a quarter turn by default
+            d.set_limit_cone(np.pi, np.pi)
+            d.set_drive_velocity_target(np.zeros(3), np.zeros(3))
+            self.drives.append(d)
+        self.levers = [0.0] * len(pads)
+        self.limits, self.last_levers = [None] * len(pads), [None] * len(pads)
+
+    @classmethod
+    def for_hand(cls, obj: ObjectModel, gripper: Gripper, body, hand: Hand, params: dict) -> "SoftFriction":
+        """The hand's two pads on the object (its simulated parts, or its exact surface)."""
+        pad = gripper.spec["pad"]
+        surface = obj.simulated_as(EXACT_SURFACE) == "surface"
+        geometry = {"mesh": obj.simulated_mesh()} if surface else {"hulls": obj.hulls}
+        pads = [SoftPad(pad["width"], pad["length"], sign, **geometry) for sign in (-1.0, 1.0)]
+        # the drive's frame on the pad: x into the pad (the left pad's link x points inward)
+        turns = [sapien.Pose(q=[0.0, 0.0, 0.0, 1.0]), sapien.Pose()]
+        return cls(body, pads, hand.pad_shapes, hand.anchors, turns, params["friction"], params["dt"])
+
+    def update(self, scene) -> None:
+        force = [0.0] * len(self.pads)
+        body = self.body
+        for c in scene.get_contacts():
+            b0, b1 = c.bodies
+            if b0 is not body and b1 is not body:  # only the part's contacts with a pad's box
+                continue
+            s0, s1 = c.shapes
+            k = next((i for i, sh in enumerate(self.shapes) if sh is s0 or sh is s1), -1)
+            if k < 0:
+                continue
+            x = y = z = 0.0
+            for pt in c.points:
+                i, j, l = pt.impulse.tolist()
+                x, y, z = x + i, y + j, z + l
+            force[k] += math.sqrt(x * x + y * y + z * z) / self.dt
+        part = self.body.entity.pose
+        inv = part.inv()
+        for k, (pad, anchor, drive) in enumerate(zip(self.pads, self.anchors, self.drives)):
+            if force[k] == 0 and self.limits[k] == 0:
+                continue  # still no contact: the drive, limited to nothing, stays as it was set
+            frame_pose = anchor.entity_pose
+            lever, centre = 0.0, (0.0, 0.0)
+            if force[k] > 0:
+                pt = pad.patch(to_matrix(inv * frame_pose), force[k])
+                lever, centre = pt.lever, (float(pt.center[0]), float(pt.center[1]))
+            self.levers[k] = lever
+            frame = sapien.Pose([0.0, *centre]) * self.turn[k]
+            drive.set_pose_in_parent(frame)
+            drive.set_pose_in_child(inv * frame_pose * frame)
+            # SAPIEN 3.0.3 hands a drive's force limit to PhysX as an impulse per step (measured,
+            # bench_anchors: a limit of mu N held a part past twice mu N; mu N dt slid it at mu N)
+            limit = self.mu * force[k] * self.dt
+            if limit != self.limits[k] or lever != self.last_levers[k]:
+                drive.set_drive_property_y(0.0, SOFT_DAMPING[0], limit)
+                drive.set_drive_property_z(0.0, SOFT_DAMPING[0], limit)
+                drive.set_drive_property_twist(0.0, SOFT_DAMPING[1], limit * lever)
+                self.limits[k], self.last_levers[k] = limit, lever
 
 
 def _frame(R: np.ndarray, c: np.ndarray) -> np.ndarray:
@@ -369,6 +471,7 @@ class _World:
         self.palm = self.hand.links["palm"].entity
         self.gravity = False
         self.fingers_closed = False
+        self.soft = SoftFriction.for_hand(obj, g, self.body, self.hand, p) if self.hand.anchors else None
         self.shown = [n for n in self.hand.links if n == "palm" or n.startswith(("left", "right"))] if keep else []
         self.shown_entities = [self.hand.links[n].entity for n in self.shown]
 
@@ -462,6 +565,8 @@ def _run_group(obj: ObjectModel, gripper: Gripper, task: tuple, params: dict, pr
                         j.set_drive_target(float(t))
                 for j, v in virtual:
                     j.set_drive_target(float(hand_targets[r, k, v]))
+                if world.soft is not None:
+                    world.soft.update(scene)
                 scene.step()
                 pose = ent.pose
                 p, q = pose.p.tolist(), pose.q.tolist()  # Python floats: cheaper than numpy scalars here
