@@ -51,8 +51,18 @@ then overdamped: the bench's figures are statics), no further out than the pad's
 Winkler foundation whose spring is the elastomer under the tile, k = E A / h, ``--modulus`` E
 (default 3.6 MPa: Shore A 60 by Gent's relation, E = 0.0981 (56 + 7.66 S) / (0.137505 (254 - 2.54 S))
 MPa, A. N. Gent, Trans. Inst. Rubber Ind. 34, 1958; the pads' hardness is an estimate, Shore A
-40-80 giving 1.5 to 8.1 MPa) and ``--layer`` h (default 2 mm, an estimate: neither pad's elastomer
+40-80 giving 1.7 to 9.4 MPa) and ``--layer`` h (default 2 mm, an estimate: neither pad's elastomer
 thickness is published). Each tile's load then follows its compression, not the solver's choice.
+
+**Soft pads** (``soft``): the pad as one box whose contact carries the normal force only, its
+friction one soft-finger contact at the centre of its patch (``physics.pads``: the elastomer as an
+elastic foundation over the pad's face, under the normal force the engine's contact carried on
+the last step, the part's surface found by rays from the face): linear friction mu N, twist friction
+mu N r_t, r_t the patch's lever (``patch_lever_mm``; ``over_patch``, the breakaway's lever over
+it). In SAPIEN a D6 drive from a shapeless link fixed to the pad to the part, at the patch's
+centre (:class:`_SoftSapien`); in MuJoCo one contact per pair, ``condim`` 4, its torsional
+coefficient mu r_t (:class:`_SoftMujoco`). ``lever_over_slide_mm``: the twist's breakaway over the
+slide's, both read off a ramp, so that the ramp's overshoot (larger at 10 N) cancels.
 
 ``--smoke`` (seconds, what the tests run): the Panda, tiles 1x1, 2x2 and 2x2s, the face and the
 edge, one load. Prints a table and writes bench/results/NAME.json.
@@ -106,7 +116,8 @@ TRAVEL = 0.002
 #: MuJoCo's collision bits of a pad's boxes: they touch the part, never each other
 TILE_PAIR = 'contype="2" conaffinity="1"'
 #: what --smoke changes (explicit options still win)
-SMOKE = {"grippers": ["franka_panda"], "tiles": ["1x1", "2x2", "2x2s"], "cases": ["face", "edge"], "loads": [10.0]}
+SMOKE = {"grippers": ["franka_panda"], "tiles": ["1x1", "2x2", "2x2s", "soft"], "cases": ["face", "edge"],
+         "loads": [10.0]}
 
 
 def part_hull(case: str) -> np.ndarray:
@@ -142,11 +153,12 @@ def pad_boxes(gripper, tiles: tuple[int, int]) -> list:
 
 def uniform_lever(gripper, case: str) -> float:
     """m: the mean distance from its centre of the contact under uniform pressure."""
+    from graspfactory.physics.pads import uniform_rectangle_lever
+
     pad = gripper.spec["pad"]
     A, B = pad["width"] / 2, pad["length"] / 2
     if case == "face":
-        d = np.hypot(A, B)
-        return float((2 * A * B * d + A**3 * np.log((B + d) / A) + B**3 * np.log((A + d) / B)) / (6 * A * B))
+        return uniform_rectangle_lever(A, B)
     return {"edge": B / 2, "cylinder": B / 2, "corner": 0.0}[case]
 
 
@@ -172,18 +184,22 @@ class _Watch:
             self.angle = float(load)
         return self.speed is not None and self.angle is not None
 
-    def result(self, contacts: int, spread) -> dict:
-        return {"breakaway": self.speed, "breakaway_moved": self.angle, "contacts": contacts, "spread": spread}
+    def result(self, contacts: int, spread, levers=None) -> dict:
+        """``levers``: the soft pad's patch levers (m) while the ramp ran, for its mean."""
+        lever = float(np.mean(levers[-self.window:])) if levers else None
+        return {"breakaway": self.speed, "breakaway_moved": self.angle, "contacts": contacts, "spread": spread,
+                "patch_lever": lever}
 
 
-def _sapien(gripper, boxes, case, test, load, mu, ramp, params, springs=None) -> dict:
+def _sapien(gripper, boxes, case, test, load, mu, ramp, params, springs=None, soft=False) -> dict:
     import sapien
     import sapien.physx as px
 
     from graspfactory.physics.engines.sapien import HAND_GROUP, new_scene, pcm_for
 
     scene = new_scene({**params, "gravity": 0.0}, pcm_for(params, gripper.name))
-    mat = px.PhysxMaterial(mu, mu, 0.0)
+    # soft: the pad's contact carries the normal force only; its friction is the drive's (_SoftSapien)
+    mat = px.PhysxMaterial(0.0, 0.0, 0.0) if soft else px.PhysxMaterial(mu, mu, 0.0)
     # the pad: a fixed articulation's root link, as the hand's links are articulation links
     builder = scene.create_articulation_builder()
     root = builder.create_link_builder(None)
@@ -198,6 +214,12 @@ def _sapien(gripper, boxes, case, test, load, mu, ramp, params, springs=None) ->
         lk.set_joint_properties("prismatic", [[0.0, TRAVEL]], sapien.Pose(b.center), sapien.Pose())
         lk.set_mass_and_inertia(springs["mass"], sapien.Pose(), np.full(3, 1e-6))
         lk.add_box_collision(sapien.Pose(), b.half, material=mat)
+    if soft:  # the friction drive's anchor: a link without shapes, fixed to the pad (a PhysX joint
+        # disables collision between the bodies it joins, so it cannot join the pad's own link)
+        anchor = builder.create_link_builder(root)
+        anchor.set_joint_name("friction_anchor")
+        anchor.set_joint_properties("fixed", [], sapien.Pose(), sapien.Pose())
+        anchor.set_mass_and_inertia(0.01, sapien.Pose(), np.full(3, 1e-5))
     ents = builder.build_entities(fix_root_link=True)
     for e in ents:  # the tiles overlap at the seams: they never touch each other (the hand's rule)
         for sh in e.components[0].get_collision_shapes():
@@ -226,6 +248,8 @@ def _sapien(gripper, boxes, case, test, load, mu, ramp, params, springs=None) ->
     ent.add_component(body)
     ent.set_pose(sapien.Pose([-0.0002, 0.0, 0.0]))
     scene.add_entity(ent)
+    friction = (_SoftSapien(gripper, case, body, ents[-1].components[0], ents[0].components[0].get_collision_shapes()[0],
+                            mu, scene, float(params["dt"])) if soft else None)
 
     def q() -> float:
         p = ent.pose
@@ -235,6 +259,8 @@ def _sapien(gripper, boxes, case, test, load, mu, ramp, params, springs=None) ->
     press = np.array([load, 0.0, 0.0], dtype=np.float32)
     for _ in range(int(0.25 / dt)):
         body.add_force_torque(press, np.zeros(3, dtype=np.float32))
+        if friction is not None:
+            friction.update()
         scene.step()
     watch, top = _Watch(test, q(), dt), 2.0 * mu * load * (_corner(gripper) if test == "twist" else 1.0)
     contacts = sum(len(c.points) for c in scene.get_contacts())
@@ -242,20 +268,27 @@ def _sapien(gripper, boxes, case, test, load, mu, ramp, params, springs=None) ->
         v = top * (k + 1) * dt / ramp
         f = press + np.array([0.0, v if test == "slide" else 0.0, 0.0], dtype=np.float32)
         body.add_force_torque(f, np.array([v if test == "twist" else 0.0, 0.0, 0.0], dtype=np.float32))
+        if friction is not None:
+            friction.update()
         scene.step()
         if watch.step(v, q()):
             break
-    return watch.result(contacts, None)
+    return watch.result(contacts, None, friction.levers if friction is not None else None)
 
 
-def _mujoco(gripper, boxes, case, test, load, mu, ramp, params, springs=None) -> dict:
+def _mujoco(gripper, boxes, case, test, load, mu, ramp, params, springs=None, soft=False) -> dict:
     import mujoco
 
     from graspfactory.physics.engines.mujoco import settings
 
     mj = settings(params)
+    if soft:  # one contact per pair (its position the collider's), its twist friction the patch's
+        mj = {**mj, "multiccd": False}
     f = lambda v: " ".join(repr(float(x)) for x in np.ravel(v))  # noqa: E731
-    if springs is None:
+    if soft:
+        pad = "".join(f'<geom name="pad" type="box" pos="{f(b.center)}" size="{f(b.half)}" {TILE_PAIR} condim="4" '
+                      f'friction="{mu!r} 0 0"/>' for b in boxes)
+    elif springs is None:
         pad = "".join(f'<geom type="box" pos="{f(b.center)}" size="{f(b.half)}" {TILE_PAIR}/>' for b in boxes)
     else:  # each tile a body on its own spring along the normal, no further out than the face
         pad = "".join(f'<body pos="{f(b.center)}"><joint type="slide" axis="1 0 0" limited="true" range="0 {TRAVEL!r}" '
@@ -279,7 +312,10 @@ def _mujoco(gripper, boxes, case, test, load, mu, ramp, params, springs=None) ->
     part = mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_BODY, "part")
     qi = int(m.jnt_qposadr[m.body_jntadr[part] + 1])  # the part's second joint (twist or slide)
     d.xfrc_applied[part, 0] = load
+    friction = _SoftMujoco(gripper, case, m, d, mu) if soft else None
     for _ in range(int(0.25 / dt)):
+        if friction is not None:
+            friction.update()
         mujoco.mj_step(m, d)
     watch, top = _Watch(test, float(d.qpos[qi]), dt), 2.0 * mu * load * (_corner(gripper) if test == "twist" else 1.0)
     contacts = int(d.ncon)
@@ -287,6 +323,8 @@ def _mujoco(gripper, boxes, case, test, load, mu, ramp, params, springs=None) ->
     for k in range(int(ramp / dt)):
         v = top * (k + 1) * dt / ramp
         d.xfrc_applied[part, 1 if test == "slide" else 3] = v
+        if friction is not None:
+            friction.update()
         mujoco.mj_step(m, d)
         if watch.step(v, float(d.qpos[qi])):
             break
@@ -296,7 +334,71 @@ def _mujoco(gripper, boxes, case, test, load, mu, ramp, params, springs=None) ->
                 mujoco.mj_contactForce(m, d, i, c6)
                 normals.append(float(c6[0]))
             spread = _spread(normals)
-    return watch.result(contacts, spread)
+    return watch.result(contacts, spread, friction.levers if friction is not None else None)
+
+
+class _Soft:
+    """A soft pad (pads ``soft``): each step, the pad's patch on the part
+    (``physics.pads.SoftPad``, an elastic foundation under the normal force the engine's contact
+    carried on the last step), and its lever, which the engine's friction then takes; ``levers``,
+    the patch's levers while the pad carried a force."""
+
+    def __init__(self, gripper, case: str, mu: float):
+        from graspfactory.physics.pads import SoftPad
+
+        pad = gripper.spec["pad"]
+        self.width, self.length, self.mu = float(pad["width"]), float(pad["length"]), float(mu)
+        # the pad fixed in the world at the origin, its normal into the pad along +x
+        self.pad = SoftPad(self.width, self.length, 1.0, hulls=[part_hull(case)])
+        self.levers: list[float] = []
+
+
+class _SoftSapien(_Soft):
+    """In PhysX: the pad's shape frictionless (it carries the normal force), its friction the
+    SAPIEN engine's :class:`~graspfactory.physics.engines.sapien.SoftFriction` (a D6 drive from a
+    shapeless link fixed to the pad to the part, at the patch's centre)."""
+
+    def __init__(self, gripper, case, body, anchor, pad_shape, mu, scene, dt):
+        import sapien
+
+        from graspfactory.physics.engines.sapien import SoftFriction
+
+        super().__init__(gripper, case, mu)
+        self.scene = scene
+        self.friction = SoftFriction(body, [self.pad], [pad_shape], [anchor], [sapien.Pose()], mu, dt)
+
+    def update(self) -> None:
+        self.friction.update(self.scene)
+        if self.friction.limits[0]:
+            self.levers.append(self.friction.levers[0])
+
+
+class _SoftMujoco(_Soft):
+    """In MuJoCo: one contact per pair (``multiccd`` off), ``condim`` 4, its torsional coefficient
+    mu r_t (the elliptic cone's twist limit mu r_t N), set on the pad's geom before each step."""
+
+    def __init__(self, gripper, case, m, d, mu):
+        import mujoco
+
+        super().__init__(gripper, case, mu)
+        self.m, self.d = m, d
+        self.geom = mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_GEOM, "pad")
+        self.part = mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_BODY, "part")
+        self.c6 = np.zeros(6)
+
+    def update(self) -> None:
+        import mujoco
+
+        force = 0.0
+        for i in range(self.d.ncon):
+            mujoco.mj_contactForce(self.m, self.d, i, self.c6)
+            force += float(self.c6[0])
+        T = np.eye(4)  # the part in the world, which is the pad's frame
+        T[:3, :3], T[:3, 3] = self.d.xmat[self.part].reshape(3, 3), self.d.xpos[self.part]
+        lever = self.pad.patch(np.linalg.inv(T), force).lever if force > 0 else 0.0
+        if force > 0:
+            self.levers.append(lever)
+        self.m.geom_friction[self.geom, 1] = self.mu * lever
 
 
 def _spread(normals: list[float]) -> float | None:
@@ -359,15 +461,16 @@ def main(argv: list[str] | None = None) -> None:
         g = load_gripper(GRIPPERS / gname)
         p = {**params, "position_iterations_used": position_iterations(params, gname)}
         for name in args.tiles:
-            tiles = _tiles(name.rstrip("s"))
+            soft = name == "soft"
+            tiles = (1, 1) if soft else _tiles(name.rstrip("s"))
             boxes = pad_boxes(g, tiles)
-            springs = _springs(g, tiles, args, p) if name.endswith("s") else None
+            springs = _springs(g, tiles, args, p) if name.endswith("s") and not soft else None
             for engine in args.engines:
                 fn = _sapien if engine == "sapien" else _mujoco
                 for case in args.cases:
                     for load in args.loads:
-                        tw = fn(g, boxes, case, "twist", load, args.mu, args.ramp, p, springs)
-                        sl = fn(g, boxes, case, "slide", load, args.mu, args.ramp, p, springs)
+                        tw = fn(g, boxes, case, "twist", load, args.mu, args.ramp, p, springs, soft)
+                        sl = fn(g, boxes, case, "slide", load, args.mu, args.ramp, p, springs, soft)
                         mun = args.mu * load
                         lever = tw["breakaway"] / mun if tw["breakaway"] is not None else None
                         moved = tw["breakaway_moved"] / mun if tw["breakaway_moved"] is not None else None
@@ -383,12 +486,20 @@ def main(argv: list[str] | None = None) -> None:
                                      "slide_over_muN": None if sl["breakaway"] is None else sl["breakaway"] / mun,
                                      "slide_over_muN_at_1mm": None if sl["breakaway_moved"] is None
                                      else sl["breakaway_moved"] / mun,
-                                     "contacts": tw["contacts"], "twist_spread": tw["spread"]})
+                                     "contacts": tw["contacts"], "twist_spread": tw["spread"],
+                                     # the twist over the slide, both read off the same ramp: the
+                                     # lever in the units of the friction the engine gave
+                                     "lever_over_slide_mm": None if tw["breakaway"] is None or not sl["breakaway"]
+                                     else 1e3 * tw["breakaway"] / sl["breakaway"],
+                                     "patch_lever_mm": None if tw["patch_lever"] is None else 1e3 * tw["patch_lever"],
+                                     "over_patch": lever / tw["patch_lever"] if lever is not None and tw["patch_lever"]
+                                     else None})
                         r = rows[-1]
                         print(f"{gname} {engine} {r['tiles']} {case} {load:g} N: lever {r['lever_mm']} mm, "
                               f"slide {r['slide_over_muN']}", flush=True)
     print(table(rows, ["gripper", "engine", "tiles", "case", "load_N", "lever_mm", "uniform_mm", "over_uniform",
-                       "over_uniform_at_1deg", "slide_over_muN", "slide_over_muN_at_1mm", "contacts", "twist_spread"]))
+                       "over_uniform_at_1deg", "slide_over_muN", "slide_over_muN_at_1mm", "contacts", "twist_spread",
+                       "lever_over_slide_mm", "patch_lever_mm", "over_patch"]))
     print("json:", write_json(args.name, {"mu": args.mu, "mass_kg": MASS, "ramp_s": args.ramp, "twist_deg": TWIST_DEG,
                                           "slide_m": SLIDE_M, "twist_speed_rad_s": TWIST_SPEED,
                                           "slide_speed_m_s": SLIDE_SPEED, "speed_window_s": SPEED_WINDOW,

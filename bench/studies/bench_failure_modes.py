@@ -2,11 +2,11 @@
 
     python bench/studies/bench_failure_modes.py [--parts hex_axle,kingpin_bolt,base] [--per-class 30]
                                                 [--threads 1] [--grippers G ...] [--work DIR]
-                                                [--name failure_modes]
+                                                [--name failure_modes] [--config FILE]
 
 The bench makes its own parts (:data:`PARTS`, from ``graspfactory.parts.families``), writes them
 as STL with a manifest under ``--work`` (default bench/out/failure_modes/), and runs each through
-the pipeline's stage functions at config.yaml's settings (import, repair, decimate, decompose,
+the pipeline's stage functions at config.yaml's settings (or ``--config``'s) (import, repair, decimate, decompose,
 sample, collide, cluster: ``_common.prepare_object``, as the workflow's rules call them), so that
 it needs no finished run and the default objects can change without changing it:
 
@@ -343,6 +343,8 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--work", default=None, help="the parts and their stores (default bench/out/failure_modes, "
                                                  "with --smoke bench/out/smoke/failure_modes)")
     ap.add_argument("--name", default="failure_modes", help="name of the JSON (bench/results/NAME.json)")
+    ap.add_argument("--config", default=None,
+                    help="a full config file (default: the repository's config.yaml), e.g. bench/configs/default_soft.yaml")
     if "--smoke" in (sys.argv[1:] if argv is None else argv):
         ap.set_defaults(**SMOKE)
     args = parse(ap, argv, __file__)
@@ -350,7 +352,7 @@ def main(argv: list[str] | None = None) -> int:
     unknown = sorted(set(names) - set(PARTS))
     if unknown:
         ap.error(f"--parts: no such part {', '.join(unknown)} (the bench's: {', '.join(PARTS)})")
-    raw = repo_config()
+    raw = repo_config(Path(args.config) if args.config else None)
     if args.smoke:
         raw = smoke_overrides(raw)
         raw["sample"] = dict(raw.get("sample", {}), points=SMOKE_POINTS)

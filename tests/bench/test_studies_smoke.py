@@ -33,17 +33,19 @@ def is_p(p: float, k: int) -> bool:
 
 
 def test_anchors(tmp_path):
-    """The Panda's pad, as one box, as 2 x 2 tiles and as 2 x 2 tiles on springs, on a face and an
-    edge, in both engines: every case breaks away within the ramp, in twist below twice the corner
-    lever and in sliding near mu N; the box's face twist lever is its corners' (1.85 times the
-    uniform pressure's), the spring tiles' is less than the rigid tiles'; the tiles make more
-    contact points."""
+    """The Panda's pad, as one box, as 2 x 2 tiles, as 2 x 2 tiles on springs and soft, on a face
+    and an edge, in both engines: every case breaks away within the ramp, in twist below twice the
+    corner lever and in sliding near mu N; the box's face twist lever is its corners' (1.85 times
+    the uniform pressure's), the spring tiles' is less than the rigid tiles'; the tiles make more
+    contact points; the soft pad resists twist at its patch's lever (the face's the uniform one),
+    an edge less than a face."""
     d = run_bench("studies/bench_anchors.py", [], tmp_path)
     assert (d["mu"], d["mass_kg"], d["ramp_s"]) == (0.5, 1.0, 2.0)
     assert (d["twist_speed_rad_s"], d["slide_speed_m_s"], d["twist_deg"], d["speed_window_s"]) == (1.0, 0.02, 1.0, 0.025)
     rows = d["rows"]
     key = [(r["engine"], r["tiles"], r["case"]) for r in rows]
-    assert key == [(e, t, c) for t in ("1x1", "2x2", "2x2s") for e in ("sapien", "mujoco") for c in ("face", "edge")]
+    assert key == [(e, t, c) for t in ("1x1", "2x2", "2x2s", "soft") for e in ("sapien", "mujoco")
+                   for c in ("face", "edge")]
     for r in rows:
         assert r["gripper"] == "franka_panda" and r["load_N"] == 10.0
         assert 0 < r["lever_mm"] <= 2 * r["corner_mm"] * (1 + 1e-6), r
@@ -62,6 +64,17 @@ def test_anchors(tmp_path):
     # slides at about the one box's lever
     assert face["sapien", "2x2"]["lever_mm"] < 0.9 * face["sapien", "1x1"]["lever_mm"]
     assert face["mujoco", "2x2"]["twist_spread"] > 1.5 * face["mujoco", "2x2s"]["twist_spread"]
+    edge = {(r["engine"], r["tiles"]): r for r in rows if r["case"] == "edge"}
+    for e in ("sapien", "mujoco"):
+        soft = face[e, "soft"]
+        assert soft["patch_lever_mm"] == pytest.approx(soft["uniform_mm"], rel=0.01)
+        # the engine gives the patch's lever, within the ramp's overshoot (the slide's, at 10 N)
+        assert soft["lever_over_slide_mm"] == pytest.approx(soft["patch_lever_mm"], rel=0.05), soft
+        assert 0.88 < soft["over_uniform"] < 1.18, soft
+        assert edge[e, "soft"]["lever_mm"] < soft["lever_mm"]
+        assert edge[e, "soft"]["lever_over_slide_mm"] == pytest.approx(edge[e, "soft"]["patch_lever_mm"], rel=0.08)
+    for r in rows:
+        assert (r["patch_lever_mm"] is None) == (r["tiles"] != "soft"), r
 
 
 def test_failure_modes(tmp_path):

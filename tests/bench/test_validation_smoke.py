@@ -207,3 +207,19 @@ def test_surface(tmp_path):
     assert s["meshes"] == s["accepted"] == 5 and s["within_bound"] + s["flagged_if_parts"] == 5
     assert s["on_sdf_copy"] == 1 and s["surface_for_cost"] == 1 and s["flagged"] == 0
     assert d["summary"]["outside"]["accepted"] == 2
+
+
+def test_analytic_soft_pads(tmp_path):
+    """The same smoke grid with soft pads (evaluate.pad_model soft, SAPIEN): the linear cases
+    agree with Coulomb as with the box (the pads' friction is the drives', mu N), and the long box
+    held 6 cm off its centre of mass turns out of the grip where the soft-finger limit says."""
+    cfg = tmp_path / "soft.yaml"
+    cfg.write_text("evaluate:\n  pad_model: soft\n")
+    d = run_bench("validation/bench_analytic.py", ["--config", str(cfg), "--engine", "sapien"], tmp_path)
+    assert d["params"]["pad_model"] == "soft"
+    g = d["grippers"]["franka_panda"]
+    linear, rotation, s = g["linear"], g["rotation"], g["summary"]
+    assert s["linear"]["agree_clear"] == 1.0
+    assert linear[1]["success"] and not linear[2]["success"]
+    assert not rotation[1]["predicted"] and not rotation[1]["still"]
+    assert rotation[0]["still"] and rotation[0]["turn_rad"] < rotation[1]["turn_rad"] / 10
