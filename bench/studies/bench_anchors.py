@@ -60,8 +60,9 @@ elastic foundation over the pad's face, under the normal force the engine's cont
 the last step, the part's surface found by rays from the face): linear friction mu N, twist friction
 mu N r_t, r_t the patch's lever (``patch_lever_mm``; ``over_patch``, the breakaway's lever over
 it). In SAPIEN a D6 drive from a shapeless link fixed to the pad to the part, at the patch's
-centre (:class:`_SoftSapien`); in MuJoCo one contact per pair, ``condim`` 4, its torsional
-coefficient mu r_t (:class:`_SoftMujoco`). ``lever_over_slide_mm``: the twist's breakaway over the
+centre (:class:`_SoftSapien`); in MuJoCo spatial tendons from the pad to the part through the
+patch's centre whose dry friction is mu N along the face and mu N r_t about its normal
+(:class:`_SoftMujoco`), both the engines' own. ``lever_over_slide_mm``: the twist's breakaway over the
 slide's, both read off a ramp, so that the ramp's overshoot (larger at 10 N) cancels.
 
 ``--smoke`` (seconds, what the tests run): the Panda, tiles 1x1, 2x2 and 2x2s, the face and the
@@ -282,12 +283,10 @@ def _mujoco(gripper, boxes, case, test, load, mu, ramp, params, springs=None, so
     from graspfactory.physics.engines.mujoco import settings
 
     mj = settings(params)
-    if soft:  # one contact per pair (its position the collider's), its twist friction the patch's
-        mj = {**mj, "multiccd": False}
     f = lambda v: " ".join(repr(float(x)) for x in np.ravel(v))  # noqa: E731
-    if soft:
-        pad = "".join(f'<geom name="pad" type="box" pos="{f(b.center)}" size="{f(b.half)}" {TILE_PAIR} condim="4" '
-                      f'friction="{mu!r} 0 0"/>' for b in boxes)
+    if soft:  # the pad's box and the part frictionless: the friction is the engine's tendons' (added below)
+        pad = "".join(f'<geom name="pad" type="box" pos="{f(b.center)}" size="{f(b.half)}" {TILE_PAIR} condim="1" '
+                      f'friction="0 0 0"/>' for b in boxes)
     elif springs is None:
         pad = "".join(f'<geom type="box" pos="{f(b.center)}" size="{f(b.half)}" {TILE_PAIR}/>' for b in boxes)
     else:  # each tile a body on its own spring along the normal, no further out than the face
@@ -304,8 +303,14 @@ def _mujoco(gripper, boxes, case, test, load, mu, ramp, params, springs=None, so
       <asset><mesh name="part" vertex="{f(part_hull(case))}"/></asset>
       <worldbody>{pad}
       <body name="part" pos="-0.0002 0 0"><joint type="slide" axis="1 0 0"/>{second}
-      <inertial pos="0 0 0" mass="{MASS}" diaginertia="{I_TWIST} 1 1"/><geom type="mesh" mesh="part" contype="1" conaffinity="2"/></body>
+      <inertial pos="0 0 0" mass="{MASS}" diaginertia="{I_TWIST} 1 1"/><geom type="mesh" mesh="part" contype="1" conaffinity="2" {'condim="1" friction="0 0 0"' if soft else ''}/></body>
       </worldbody></mujoco>"""
+    if soft:
+        from graspfactory.physics.engines.mujoco import add_soft_friction
+
+        spec = mujoco.MjSpec.from_string(xml)
+        add_soft_friction(spec, spec.worldbody, spec.body("part"), "pad", [float(mj["solref_timeconst"]), 1.0])
+        xml = spec.to_xml()
     m = mujoco.MjModel.from_xml_string(xml)
     d = mujoco.MjData(m)
     dt = float(mj["dt"])
@@ -313,6 +318,7 @@ def _mujoco(gripper, boxes, case, test, load, mu, ramp, params, springs=None, so
     qi = int(m.jnt_qposadr[m.body_jntadr[part] + 1])  # the part's second joint (twist or slide)
     d.xfrc_applied[part, 0] = load
     friction = _SoftMujoco(gripper, case, m, d, mu) if soft else None
+    mujoco.mj_forward(m, d)  # the poses the soft pad's first update reads
     for _ in range(int(0.25 / dt)):
         if friction is not None:
             friction.update()
@@ -374,16 +380,22 @@ class _SoftSapien(_Soft):
 
 
 class _SoftMujoco(_Soft):
-    """In MuJoCo: one contact per pair (``multiccd`` off), ``condim`` 4, its torsional coefficient
-    mu r_t (the elliptic cone's twist limit mu r_t N), set on the pad's geom before each step."""
+    """In MuJoCo: the pad's box and the part frictionless, the friction the MuJoCo engine's
+    (``engines.mujoco.add_soft_friction``: spatial tendons from the pad to the part through the
+    patch's centre, their dry friction mu N along the face and a couple of mu N r_t about its
+    normal, set by :class:`~graspfactory.physics.engines.mujoco.SoftFriction` before each step, N
+    the box's contacts' normal force on the last one)."""
 
     def __init__(self, gripper, case, m, d, mu):
         import mujoco
+
+        from graspfactory.physics.engines.mujoco import SoftFriction
 
         super().__init__(gripper, case, mu)
         self.m, self.d = m, d
         self.geom = mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_GEOM, "pad")
         self.part = mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_BODY, "part")
+        self.friction = SoftFriction(m, [self.pad], ["pad"])
         self.c6 = np.zeros(6)
 
     def update(self) -> None:
@@ -391,14 +403,14 @@ class _SoftMujoco(_Soft):
 
         force = 0.0
         for i in range(self.d.ncon):
-            mujoco.mj_contactForce(self.m, self.d, i, self.c6)
-            force += float(self.c6[0])
-        T = np.eye(4)  # the part in the world, which is the pad's frame
+            if self.geom in (self.d.contact.geom1[i], self.d.contact.geom2[i]):
+                mujoco.mj_contactForce(self.m, self.d, i, self.c6)
+                force += float(self.c6[0])
+        T = np.eye(4)  # the part's mesh frame in the world, which is the pad's frame
         T[:3, :3], T[:3, 3] = self.d.xmat[self.part].reshape(3, 3), self.d.xpos[self.part]
-        lever = self.pad.patch(np.linalg.inv(T), force).lever if force > 0 else 0.0
+        self.friction.set(self.m.site_pos, self.m.tendon_frictionloss, T, T, [np.eye(4)], [force], self.mu)
         if force > 0:
-            self.levers.append(lever)
-        self.m.geom_friction[self.geom, 1] = self.mu * lever
+            self.levers.append(self.friction.levers[0])
 
 
 def _spread(normals: list[float]) -> float | None:

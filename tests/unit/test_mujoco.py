@@ -71,10 +71,12 @@ def test_grasp_past_the_corner_fails_with_no_contact(panda, params):
     assert not o.success and o.failure == "no_contact", o
 
 
-def test_labels_do_not_depend_on_the_batch_its_order_or_the_threads(robotiq, panda, params):
+@pytest.mark.parametrize("pads", ["box", "soft"])
+def test_labels_do_not_depend_on_the_batch_its_order_or_the_threads(robotiq, panda, params, pads):
     """Each grasp's outcome (every figure, to the bit) is the same alone, inside a larger batch at
-    another place, and on two threads; two runs give the same."""
+    another place, and on two threads; two runs give the same; with soft pads too."""
     obj = box_model()
+    params = dict(params, pad_model=pads)
     for g in (panda, robotiq):
         poses = [face_grasp(g, 0.05), face_grasp(g, 0.03, np.pi / 2), face_grasp(g, 0.05, offset=(0, 0.02, 0.0)),
                  face_grasp(g, 0.04, 0.3, offset=(0.005, 0, 0))]
@@ -89,12 +91,16 @@ def test_labels_do_not_depend_on_the_batch_its_order_or_the_threads(robotiq, pan
         assert repr(alone) == repr([batch[1], batch[3]])
 
 
-def test_an_error_in_one_world_leaves_the_others_as_they_were(panda, params, monkeypatch):
+@pytest.mark.parametrize("pads", ["box", "soft"])
+def test_an_error_in_one_world_leaves_the_others_as_they_were(panda, params, monkeypatch, pads):
     """mujoco.batch's contract: when MuJoCo raises in some worlds of a rollout, those keep their
     state and the others run the chunk to its end. A world that raises is ``unstable``; the
-    others' outcomes are what they are without the error (each chunk stepped once)."""
+    others' outcomes are what they are without the error (each chunk stepped once; with soft pads,
+    each step of it)."""
     from mujoco.batch import Batch, SimulationError
 
+    params = dict(params, pad_model=pads)
+    when = 20 if pads == "box" else 160
     obj = box_model()
     poses, widths = [face_grasp(panda, 0.05), face_grasp(panda, 0.03, np.pi / 2)], [0.05, 0.03]
     clean = [outcome_dict(o) for o in run(obj, panda, poses, widths, params)]
@@ -103,7 +109,7 @@ def test_an_error_in_one_world_leaves_the_others_as_they_were(panda, params, mon
     def rollout(self, nstep, control=None, record=("qpos",), ids=None, out=None, **kw):
         calls.append(1)
         ids = np.asarray(ids)
-        if len(calls) != 20 or 0 not in ids:  # world 0 raises in the 20th chunk, mid-protocol
+        if len(calls) != when or 0 not in ids:  # world 0 raises mid-protocol
             return real(self, nstep, control=control, record=record, ids=ids, out=out, **kw)
         keep = ids != 0
         got = real(self, nstep, control=np.asarray(control)[keep], record=record, ids=ids[keep], **kw)
@@ -218,3 +224,50 @@ def test_a_freely_spinning_part_keeps_its_centre_of_mass_still(panda, params):
     assert np.linalg.norm(d.xipos[lay.obj_body] - c0) < 1e-6
     # the mesh frame's pose puts the box's centre (at shift in its mesh frame) at the centre of mass
     assert np.allclose(W[:3, :3] @ shift + W[:3, 3], c0, atol=1e-9)
+
+
+@pytest.mark.parametrize("grip", ["panda", "robotiq"])
+def test_soft_pads_hold_face_grasps_by_their_tendons(grip, params, request, monkeypatch):
+    """Soft pads (evaluate.pad_model soft): each pad's box and the part frictionless (condim 1),
+    every other hand geom meets the part with mu, the pads' friction their tendons'
+    (engines.mujoco.add_soft_friction). Face grasps on the box hold as with the box pads, the
+    tendons' last lever a face's (the uniform pad's); with the tendons' friction set to 0 a box
+    under the pads' height (12 mm) drops."""
+    import mujoco
+
+    from graspfactory.physics.pads import uniform_rectangle_lever
+
+    g = request.getfixturevalue(grip)
+    p = dict(params, pad_model="soft")
+    cases = ((0.05, 0.0), (0.03, np.pi / 2))
+    seen = {}
+    set_ = engine.SoftFriction.set
+
+    def watch(self, *a, **k):
+        set_(self, *a, **k)
+        seen.setdefault(id(self), []).append(list(self.levers))
+
+    monkeypatch.setattr(engine.SoftFriction, "set", watch)
+    out = run(box_model(), g, [face_grasp(g, w, y) for w, y in cases], [w for w, _ in cases], p)
+    for (width, _), o in zip(cases, out):
+        assert o.success and o.failure == "none", (grip, width, o)
+        assert o.slip_translation < 0.005 and o.slip_rotation < np.radians(5), (grip, width, o)
+    pad = g.spec["pad"]
+    first = next(iter(seen.values()))[-1]  # the first world's
+    uniform = uniform_rectangle_lever(pad["width"] / 2, pad["length"] / 2)
+    if grip == "panda":  # the whole pad on the box's 30 x 40 mm face
+        assert first == pytest.approx([uniform] * 2, rel=0.02)
+    else:  # the 2F-85's 37.5 mm pad reaches past the face's edge: a part of the pad's rectangle
+        assert all(0.5 * uniform < r < uniform for r in first), first
+    m = engine.model_spec(box_model(), g, p).compile()
+    geom = lambda n: mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_GEOM, n)  # noqa: E731
+    lay = engine.Layout(m, engine.hand_model(g, g.max_width, p))
+    boxes = [geom(f"{n}_box") for n in lay.pads]
+    part = [i for i in range(m.ngeom) if m.geom_bodyid[i] == lay.obj_body]
+    rest = [i for i in range(m.ngeom) if m.geom_bodyid[i] != lay.obj_body and i not in boxes and m.geom_contype[i]]
+    assert all(m.geom_condim[i] == 1 and m.geom_friction[i, 0] == 0 for i in boxes + part)
+    assert rest and all(m.geom_condim[i] == 3 and m.geom_friction[i, 0] == p["friction"] for i in rest)
+    monkeypatch.setattr(engine.SoftFriction, "set", lambda self, *a, **k: set_(self, *a[:-1], mu=0.0))
+    small = box_model((0.05, 0.03, 0.012), mass=0.1)
+    o = run(small, g, [face_grasp(g, 0.05)], [0.05], p)[0]
+    assert not o.success and o.failure in ("lost", "slipped", "no_contact"), (grip, o)

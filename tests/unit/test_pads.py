@@ -109,27 +109,22 @@ def test_soft_pad_on_either_side_and_on_a_mesh():
     assert right.gaps(T2) is not g
 
 
-def test_soft_pads_are_a_sapien_model_only():
-    """MuJoCo and MJX do not build soft pads yet: asking them is a config error, not an object's."""
+def test_soft_pads_are_not_built_in_mjx(panda):
+    """MJX does not build soft pads (their patch is found on the CPU before every step): asking it
+    is a config error, not an object's; MuJoCo builds them."""
     pytest.importorskip("mujoco")
     from graspfactory.config import load_config
-    from graspfactory.grippers import load_gripper
-    from graspfactory.physics.engines.mujoco import model_spec
-    from graspfactory.physics.protocol import ObjectModel
-    from pathlib import Path
-
-    params = dict(load_config()["evaluate"], pad_model="soft")
-    g = load_gripper(Path(__file__).resolve().parents[1] / "data" / "grippers" / "franka_panda")
-    obj = ObjectModel([cube(0.02)], 0.1, 6.4e-5, np.zeros(3))
-    with pytest.raises(ValueError, match="pad_model soft"):
-        model_spec(obj, g, params)
-    # through setup (as the evaluate stage calls it): a config error, not the object's rejection
     from graspfactory.errors import ConfigError
     from graspfactory.physics.engines import EngineModelError
-    from graspfactory.physics.engines.mujoco import setup
+    from graspfactory.physics.engines import mjx
+    from graspfactory.physics.engines.mujoco import model_spec
+    from graspfactory.physics.protocol import ObjectModel
 
-    with pytest.raises(ConfigError) as e:
-        setup(obj, g, np.eye(4)[None], np.array([0.04]), params)
+    params = dict(load_config()["evaluate"], pad_model="soft")
+    obj = ObjectModel([cube(0.02)], 0.1, 6.4e-5, np.zeros(3))
+    assert model_spec(obj, panda, params).compile().ntendon == 6  # three per pad
+    with pytest.raises(ConfigError, match="pad_model soft") as e:
+        mjx._setup(obj, panda, np.eye(4)[None], np.array([0.04]), params, None)
     assert not isinstance(e.value, EngineModelError)
 
 

@@ -248,3 +248,41 @@ class SoftPad:
     def least_lever(self) -> float:
         """m: the smallest lever a patch is given (a single cell's, :func:`patch`)."""
         return _least_lever(self.cell)
+
+
+def hand_pads(gripper, obj=None, surface: bool = False, hulls: list | None = None) -> list[SoftPad]:
+    """The hand's two pads (left, right, as the hand description orders them: ``sign`` -1, +1) on
+    the object ``obj`` (``protocol.ObjectModel``): its exact surface where ``surface`` (an engine
+    simulating it there), else its convex parts; or on ``hulls`` (vertices), for a bench's part."""
+    pad = gripper.spec["pad"]
+    geometry = {"mesh": obj.simulated_mesh()} if surface else {"hulls": obj.hulls if hulls is None else hulls}
+    return [SoftPad(pad["width"], pad["length"], sign, **geometry) for sign in (-1.0, 1.0)]
+
+
+@dataclass(frozen=True)
+class Friction:
+    """A soft pad's friction as an engine applies it: at ``center`` (y, z on the pad's face, m,
+    the pad link's frame), at most ``slide`` N along the face and ``twist`` N m about its normal;
+    ``lever`` (m) the patch's."""
+
+    center: tuple
+    slide: float
+    twist: float
+    lever: float
+
+
+#: a pad that carries no force: no friction, at its face's centre
+NO_FRICTION = Friction((0.0, 0.0), 0.0, 0.0, 0.0)
+
+
+def friction(pad: SoftPad, object_from_pad: np.ndarray, force: float, mu: float) -> Friction:
+    """The friction of ``pad`` at ``object_from_pad`` (the pad link's frame in the part's), its box
+    pressed by ``force`` N (the normal force the engine's contact carried on the last step), with
+    Coulomb coefficient ``mu``: one soft-finger contact at the patch's centre, mu N along the face
+    and mu N r_t about the normal (:meth:`SoftPad.patch`). Both engines apply it (a PhysX D6 drive,
+    MuJoCo velocity actuators), each limiting the two directions along the face on their own."""
+    if force <= 0:
+        return NO_FRICTION
+    pt = pad.patch(object_from_pad, force)
+    slide = float(mu) * float(force)
+    return Friction((float(pt.center[0]), float(pt.center[1])), slide, slide * pt.lever, pt.lever)

@@ -108,7 +108,9 @@ import time
 
 import numpy as np
 
+from ...errors import ConfigError
 from ...grippers import Gripper
+from ..hand import pad_model
 from ..protocol import BatchRun, Check, ObjectModel, Outcome
 from . import EngineModelError
 from .mujoco import _poses, object_frame, settings, setup
@@ -201,9 +203,19 @@ def _per_world(st) -> dict[str, np.ndarray]:
     return out
 
 
+def refuse_soft_pads(params: dict, gripper: Gripper) -> None:
+    """Soft pads (``evaluate.pad_model`` soft) are not built in MJX (their patch is found on the
+    CPU before every step): a config error (which the evaluate stage does not take for the
+    object's), raised before any model is compiled."""
+    if pad_model(params, gripper) == "soft":
+        raise ConfigError("evaluate.pad_model soft is built in the SAPIEN and MuJoCo engines; MJX builds "
+                         "pad_model box only (docs/decisions.md)")
+
+
 def _setup(obj, gripper, poses, widths, params, trials, dummy_parts: int = 0):
     """``mujoco.setup`` without sensors (MJX rejects the contact sensors), with ``dummy_parts``
     padding parts (``mujoco.model_spec``)."""
+    refuse_soft_pads(params, gripper)  # before the compile: a config error, not the object's
     return setup(obj, gripper, poses, widths, params, trials, sensors=False, dummy_parts=dummy_parts)
 
 

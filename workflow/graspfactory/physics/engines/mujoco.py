@@ -35,6 +35,12 @@ hand and the object the SAPIEN engine builds, in MuJoCo's terms:
   torque, as in PhysX. Rolling friction (condim 6) has no counterpart in the SAPIEN engine and is
   left out. Multiple contacts per convex pair (``multiccd``, on by default in MuJoCo 4) give a
   flat pad several points.
+- Soft pads (``evaluate.pad_model`` soft, ``physics/pads.py``): each pad's box and the object's
+  geoms are frictionless (their contacts carry the normal force and hold the part's tilt); each
+  pad's friction is three spatial tendons from the pad to the part through the centre of the pad's
+  patch, whose dry friction is mu N along the face and mu N r_t about its normal
+  (:func:`add_soft_friction`), set before every step (a batch with soft pads steps one step at a
+  time, :class:`_SoftBatch`).
 
 Its numerical settings are ``evaluate.mujoco`` (time step, solver iterations, cone, impratio,
 check stride); what it reports at each check is MuJoCo's contact sensors' (:func:`model_spec`).
@@ -48,9 +54,9 @@ from dataclasses import dataclass
 import numpy as np
 from scipy.spatial.transform import Rotation
 
-from ...errors import ConfigError
 from ...grippers import Gripper
 from ..hand import HandModel, hand_model, link_boxes, pad_model, start_positions
+from ..pads import friction, hand_pads
 from ..protocol import (BatchRun, Check, ObjectModel, Outcome, finger_force_limit, open_width,
                         world_from_gripper_start)
 from ..robust import NOMINAL, apply
@@ -83,7 +89,13 @@ def _quat(R: np.ndarray) -> np.ndarray:
     return np.array([w, x, y, z])
 
 
-def _contact(geom, params: dict) -> None:
+def _contact(geom, params: dict, frictionless: bool = False) -> None:
+    """A geom's contact: ``frictionless`` (soft pads: a pad's box and the part's geoms, whose
+    contacts then carry the normal force only; MuJoCo takes the larger condim and friction of a
+    pair's two geoms, so every other hand geom still meets the part with mu) condim 1."""
+    if frictionless:
+        geom.condim, geom.friction = 1, [0.0, 0.0, 0.0]
+        return
     mu = float(params["friction"])
     a = float(params.get("patch_radius", 0.0)) or float(params.get("min_patch_radius", 0.0))
     if a > 0:
@@ -106,12 +118,85 @@ def _contact_sensor(spec, name: str, objtype, objname: str, data: tuple, reduce:
                     reftype=mujoco.mjtObj.mjOBJ_BODY, refname="object", intprm=[bits, reduce, 1])
 
 
-def _refuse_soft_pads(params: dict, gripper: Gripper) -> None:
-    """Soft pads (``evaluate.pad_model`` soft) are not built here: a config error (which the
-    evaluate stage does not take for the object's), raised before any model is compiled."""
-    if pad_model(params, gripper) == "soft":
-        raise ConfigError("evaluate.pad_model soft is built in the SAPIEN engine only so far; MuJoCo and MJX "
-                         "build pad_model box (docs/decisions.md, 2026-12-25)")
+#: m: a soft pad's tendons' arms (:func:`add_soft_friction`). Numerical: each tendon pulls along
+#: the line through the patch's centre, so its length does not change its force or its moment;
+#: the twist's tendon turns the part with two such pulls this far either side of the centre
+SOFT_ARM = 0.01
+#: a soft pad's tendons: the slides along the face's y and z, the twist about its normal x
+SOFT_TENDONS = ("y", "z", "twist")
+#: the tendons' friction impedance (MuJoCo's solimp): the hardest MuJoCo takes. A softer one lets a
+#: held part creep under a load below the limit, which a pad's dry friction does not (measured,
+#: bench_anchors pads soft: at the contacts' 0.97 a part had slid 1 mm at 0.6 mu N)
+SOFT_SOLIMP = (0.9999, 0.9999, 0.001, 0.5, 2.0)
+_TWIST_SITES = ("pad1", "part1", "part2", "pad2")
+
+
+def add_soft_friction(spec, pad_body, part_body, name: str, solref=None, solimp=SOFT_SOLIMP) -> None:
+    """A soft pad's friction (``evaluate.pad_model`` soft) on a ``mujoco.MjSpec``: three spatial
+    tendons from sites on the pad's body to sites on the part's (``{name}_y``, ``{name}_z``,
+    ``{name}_twist``), whose dry friction (``frictionloss``) :class:`SoftFriction` sets before every
+    step to mu N, mu N and mu N r_t / (2 :data:`SOFT_ARM`), with the sites moved to the patch's
+    centre: the slides' each a straight pull along the face through it, the twist's two opposite
+    pulls :data:`SOFT_ARM` either side of it (a couple about the normal, no net force). A tendon's
+    friction is a constraint of MuJoCo's solver, as a contact's is (``solref``: its time constant,
+    the contacts' in the engine; ``solimp``, :data:`SOFT_SOLIMP`). The pad's box must then be
+    frictionless."""
+    for t in SOFT_TENDONS:
+        sites = [("pad", pad_body), ("part", part_body)] if t != "twist" else \
+            [(n, pad_body if n.startswith("pad") else part_body) for n in _TWIST_SITES]
+        for n, body in sites:
+            # away from the body's frame: MuJoCo places a site compiled at its body's frame there
+            # (site_sameframe), whatever site_pos says later
+            body.add_site(name=f"{name}_{t}_{n}", pos=[SOFT_ARM] * 3)
+        tendon = spec.add_tendon(name=f"{name}_{t}")
+        for n, _ in sites:
+            tendon.wrap_site(f"{name}_{t}_{n}")
+        tendon.frictionloss = 0.0
+        if solref is not None:
+            tendon.solref_friction = list(solref)
+        if solimp is not None:
+            tendon.solimp_friction = list(solimp)
+
+
+class SoftFriction:
+    """Soft pads in MuJoCo: each pad's friction (``physics.pads.friction``: mu N along the face,
+    mu N r_t about its normal, at the patch's centre) as its tendons' dry friction
+    (:func:`add_soft_friction`), for one model or one world of a batch: :meth:`set` before each
+    step, from the poses and the pads' box forces of the last one."""
+
+    def __init__(self, m, pads: list, names: list[str]):
+        import mujoco
+
+        sid = lambda n: mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_SITE, n)  # noqa: E731
+        tid = lambda n: mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_TENDON, n)  # noqa: E731
+        self.pads = pads
+        self.tendons = [[tid(f"{n}_{t}") for t in SOFT_TENDONS] for n in names]
+        self.sites = [[sid(f"{n}_{t}_{s}") for t in SOFT_TENDONS for s in (("pad", "part") if t != "twist" else _TWIST_SITES)]
+                      for n in names]
+        self.on_part = np.array([s.startswith("part") for t in SOFT_TENDONS
+                                 for s in (("pad", "part") if t != "twist" else _TWIST_SITES)])
+        L = SOFT_ARM
+        y, z = np.array([0.0, 1.0, 0.0]), np.array([0.0, 0.0, 1.0])
+        #: each site's place in the pad's frame, from the patch's centre
+        self.offsets = np.array([-L * y, 0 * y, -L * z, 0 * z, L * z - L * y, L * z, -L * z, -L * z + L * y])
+        self.levers = [0.0] * len(pads)
+
+    def set(self, site_pos: np.ndarray, frictionloss: np.ndarray, body: np.ndarray, mesh: np.ndarray,
+            pad_frames: list, forces: list, mu: float) -> None:
+        """Write one world's friction into its ``site_pos`` (nsite, 3) and ``frictionloss``
+        (ntendon): ``body`` the object body's pose in the world (4 x 4: the part's sites are in
+        it), ``mesh`` its mesh frame's (the pads' geometry is in it), ``pad_frames`` each pad
+        body's, ``forces`` each pad box's normal force (N), ``mu`` the world's friction."""
+        inv_mesh, inv_body = np.linalg.inv(mesh), np.linalg.inv(body)
+        for k, (pad, T, f) in enumerate(zip(self.pads, pad_frames, forces)):
+            if f <= 0 and frictionloss[self.tendons[k][0]] == 0:
+                continue  # still no contact: nothing to move
+            fr = friction(pad, inv_mesh @ T, float(f), mu)
+            self.levers[k] = fr.lever
+            local = self.offsets + np.array([0.0, *fr.center])  # in the pad's frame
+            B = inv_body @ T
+            site_pos[self.sites[k]] = np.where(self.on_part[:, None], local @ B[:3, :3].T + B[:3, 3], local)
+            frictionloss[self.tendons[k]] = (fr.slide, fr.slide, fr.twist / (2 * SOFT_ARM))
 
 
 def model_spec(obj: ObjectModel, gripper: Gripper, params: dict, sensors: bool = True, dummy_parts: int = 0):
@@ -124,12 +209,17 @@ def model_spec(obj: ObjectModel, gripper: Gripper, params: dict, sensors: bool =
     each a 1 cm cube :data:`DUMMY_DISTANCE` from the object's origin, massless (the body's mass,
     centre of mass and inertia are set from the part, explicitly) and colliding as the parts do, so
     that it is in the same geom pairs but never touches the hand. The MJX engine pads objects
-    with them to a shape class's number of parts (so that one compile serves many objects)."""
-    _refuse_soft_pads(params, gripper)
+    with them to a shape class's number of parts (so that one compile serves many objects).
+
+    Soft pads (``evaluate.pad_model`` soft): each pad's box (``{pad}_box``) and the object's geoms
+    and the object's geoms frictionless, each pad's friction :func:`add_soft_friction`'s (named
+    after the pad), and a contact sensor per pad's box (``{side}_box``: the normal force its
+    friction takes)."""
     import mujoco
 
     mj = settings(params)
     hand = hand_model(gripper, gripper.max_width, params)
+    soft = pad_model(params, gripper) == "soft"
     spec = mujoco.MjSpec()
     spec.modelname = "graspfactory"
     spec.compiler.degree = False
@@ -168,11 +258,14 @@ def model_spec(obj: ObjectModel, gripper: Gripper, params: dict, sensors: bool =
             else:
                 joint.limited, joint.range = mujoco.mjtLimited.mjLIMITED_TRUE, list(j.limits)
             joint.armature = float(mj["hand_armature"]) if j.armature is None else j.armature
-        for b in lk.boxes:
+        for k, b in enumerate(lk.boxes):
             geom = body.add_geom(type=mujoco.mjtGeom.mjGEOM_BOX, pos=b.center, size=b.half, contype=1, conaffinity=2)
             if b.rotation is not None:
                 geom.quat = _quat(b.rotation)
-            _contact(geom, params)
+            pad_box = soft and lk.name in hand.pads and k == 0  # the pad's own box comes first (hand.link_boxes)
+            if pad_box:
+                geom.name = f"{lk.name}_box"
+            _contact(geom, params, frictionless=pad_box)
     # the object: its convex parts for contacts; its mass, centre of mass and inertia the part's
     # (obj's: the repaired mesh's), explicit, not the parts' (MuJoCo sums the geoms', so an overlap
     # would count twice); its free joint aligned with that inertial frame
@@ -188,7 +281,10 @@ def model_spec(obj: ObjectModel, gripper: Gripper, params: dict, sensors: bool =
         spec.add_mesh(name=f"part{i}", uservert=np.ravel(h).tolist())
         geom = body.add_geom(type=mujoco.mjtGeom.mjGEOM_MESH, meshname=f"part{i}", density=float(density),
                              contype=2, conaffinity=1)
-        _contact(geom, params)
+        _contact(geom, params, frictionless=soft)
+    if soft:
+        for p in hand.pads:
+            add_soft_friction(spec, bodies[p], body, p, solref)
     # the couplings, in the order this model has always had them (pads, sides, then cranks: the
     # constraints' order is part of the solver's arithmetic)
     order = {"pad": 0, "sides": 1, "crank": 2}
@@ -219,6 +315,9 @@ def model_spec(obj: ObjectModel, gripper: Gripper, params: dict, sensors: bool =
                             (S.mjSENS_FRAMEANGVEL, body_, "object"),
                             *((S.mjSENS_JOINTPOS, joint, j) for j in fingers), *((S.mjSENS_JOINTVEL, joint, j) for j in fingers)):
             spec.add_sensor(type=t, objtype=ot, objname=name)
+        if soft:
+            for side, p in zip(("left", "right"), hand.pads):
+                _contact_sensor(spec, f"{side}_box", mujoco.mjtObj.mjOBJ_GEOM, f"{p}_box", ("found", "force"), _NETFORCE)
     return spec
 
 
@@ -250,14 +349,15 @@ class Layout:
         self.palm_body = mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_BODY, "palm")
         # the bodies a recording shows: the palm, the pads, and the real cranks of a fitted linkage
         self.shown = ["palm"] + self.pads + self.cranks
-        self.finger_act = [m.nu - 2, m.nu - 1]
+        n = len(hand.hand_drive.joints)  # the virtual joints' actuators, then the fingers' (then soft pads')
+        self.finger_act = [n, n + 1]
         s = 0
         self.sensor = {}
         for i in range(m.nsensor):
             self.sensor[i] = slice(s, s + int(m.sensor_dim[i]))
             s += int(m.sensor_dim[i])
         order = ["left", "right", "deepest", "palm_pos", "palm_quat", "obj_pos", "obj_quat", "com", "com_vel",
-                 "obj_angvel", "q0", "q1", "qd0", "qd1"]
+                 "obj_angvel", "q0", "q1", "qd0", "qd1", "left_box", "right_box"]
         self.sens = {k: self.sensor[i] for i, k in enumerate(order) if i in self.sensor}  # none without sensors
 
 
@@ -360,7 +460,6 @@ def setup(obj: ObjectModel, gripper: Gripper, poses: np.ndarray, widths: np.ndar
     :func:`model_spec`'s."""
     n = len(poses)
     trials = trials if trials is not None else [NOMINAL] * n
-    _refuse_soft_pads(params, gripper)  # before the compile: a config error, not the object's
     try:
         m = model_spec(obj, gripper, params, sensors, dummy_parts).compile()
     except ValueError as e:
@@ -429,6 +528,11 @@ def simulate_batch(obj: ObjectModel, gripper: Gripper, poses: np.ndarray, widths
     run = BatchRun(gripper, params, protocol, dt, every, st.start_q, st.gains, st.limit, st.obj_radius)
     sens = lay.sens
     sd = batch.bind("sensordata")  # bound before the call that fills it
+    soft = _SoftBatch(batch, st, obj, gripper, trailing={"sensordata": (m.nsensordata,), "xpos": (m.nbody, 3),
+                                                          "xquat": (m.nbody, 4)}) \
+        if pad_model(params, gripper) == "soft" else None
+    if soft is not None and probe is not None:
+        raise ValueError("a probe records whole chunks; soft pads step one step at a time (not built together)")
     batch.forward()
     deep = sd[:, sens["deepest"]]
     run.initial(np.arange(n), np.where(deep[:, 0] > 0, deep[:, 1], 0.0))
@@ -452,17 +556,20 @@ def simulate_batch(obj: ObjectModel, gripper: Gripper, poses: np.ndarray, widths
         failed = np.zeros(len(ids), dtype=bool)
         # the records go into these, so that they survive an error in some worlds
         out = {k: np.empty((len(ids), every, *trailing[k])) for k in record}
-        try:
-            got = batch.rollout(every, control=control, record=record + extra, ids=ids, out=out)
-            if probe is not None:
-                probe[1](batch, ids, {k: got[k] for k in extra})
-        except SimulationError as e:
-            # MuJoCo raised in some worlds, which kept the state they had before the call: unstable
-            # there. The others ran the chunk to its end (mujoco.batch.SimulationError), their
-            # records in out; they must not be stepped again
-            failed = np.isin(ids, e.ids)
-            for v in out.values():
-                v[failed] = np.nan
+        if soft is not None:
+            failed = soft.chunk(ids, control, record, out)
+        else:
+            try:
+                got = batch.rollout(every, control=control, record=record + extra, ids=ids, out=out)
+                if probe is not None:
+                    probe[1](batch, ids, {k: got[k] for k in extra})
+            except SimulationError as e:
+                # MuJoCo raised in some worlds, which kept the state they had before the call:
+                # unstable there. The others ran the chunk to its end
+                # (mujoco.batch.SimulationError), their records in out; they must not be stepped again
+                failed = np.isin(ids, e.ids)
+                for v in out.values():
+                    v[failed] = np.nan
         rec = out["sensordata"]
         if keep_trajectory:
             _keep(traj, run, ids, out, bodies, lay, sens, dt, every)
@@ -489,6 +596,72 @@ def simulate_batch(obj: ObjectModel, gripper: Gripper, poses: np.ndarray, widths
         for o, t in zip(outcomes, traj):
             o.trajectory = {k: (v if k in ("link_names", "link_boxes") else np.asarray(v)) for k, v in t.items()}
     return outcomes
+
+
+def _matrices(pos: np.ndarray, quat_wxyz: np.ndarray) -> np.ndarray:
+    """(k, 4, 4) poses from MuJoCo's positions and unit quaternions (w x y z)."""
+    w, x, y, z = np.moveaxis(np.asarray(quat_wxyz, dtype=np.float64), -1, 0)
+    T = np.zeros((len(w), 4, 4))
+    T[:, 0] = np.stack([1 - 2 * (y * y + z * z), 2 * (x * y - w * z), 2 * (x * z + w * y), pos[:, 0]], axis=1)
+    T[:, 1] = np.stack([2 * (x * y + w * z), 1 - 2 * (x * x + z * z), 2 * (y * z - w * x), pos[:, 1]], axis=1)
+    T[:, 2] = np.stack([2 * (x * z - w * y), 2 * (y * z + w * x), 1 - 2 * (x * x + y * y), pos[:, 2]], axis=1)
+    T[:, 3, 3] = 1.0
+    return T
+
+
+class _SoftBatch:
+    """Soft pads in a batch: each chunk stepped one step at a time, every running world's pads'
+    friction (:class:`SoftFriction`) set before each step from the state the last one left (its
+    poses and its pads' box forces)."""
+
+    def __init__(self, batch, st: Setup, obj: ObjectModel, gripper: Gripper, trailing: dict):
+        import mujoco
+
+        m, lay = st.model, st.layout
+        self.bodies = np.array([lay.obj_body] + [mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_BODY, p) for p in lay.pads])
+        self.friction = [SoftFriction(m, hand_pads(gripper, obj), lay.pads) for _ in range(st.n)]
+        self.batch, self.mu, self.trailing = batch, st.friction, trailing
+        self.site_pos, self.frictionloss = batch.expand("site_pos"), batch.expand("tendon_frictionloss")
+        self.xpos, self.xquat, self.sd = batch.bind("xpos"), batch.bind("xquat"), batch.bind("sensordata")
+        sens = lay.sens
+        self.box = [sens["left_box"], sens["right_box"]]
+        self.mesh = (sens["obj_pos"], sens["obj_quat"])
+
+    def set(self, w: int) -> None:
+        """World ``w``'s pads' friction, from its current data."""
+        sd = self.sd[w]
+        T = _matrices(self.xpos[w, self.bodies], self.xquat[w, self.bodies])
+        mesh = _matrices(sd[self.mesh[0]][None], sd[self.mesh[1]][None])[0]
+        forces = [float(np.linalg.norm(sd[b][1:4])) if sd[b][0] > 0 else 0.0 for b in self.box]
+        self.friction[w].set(self.site_pos[w], self.frictionloss[w], T[0], mesh, list(T[1:]), forces,
+                             float(self.mu[w]))
+
+    def chunk(self, ids: np.ndarray, control: np.ndarray, record: tuple, out: dict) -> np.ndarray:
+        """Step the worlds ``ids`` one chunk (``control``: (len(ids), every, nu)), recording into
+        ``out``; return which raised (their records from that step on NaN; not stepped again)."""
+        from mujoco.batch import SimulationError
+
+        every = control.shape[1]
+        alive = np.ones(len(ids), dtype=bool)
+        for k in range(every):
+            rows = np.flatnonzero(alive)
+            if not len(rows):
+                break
+            for r in rows:
+                self.set(int(ids[r]))
+            step = {key: np.empty((len(rows), 1, *self.trailing[key])) for key in out}
+            try:
+                self.batch.rollout(1, control=control[rows, k:k + 1], record=record, ids=ids[rows], out=step)
+            except SimulationError as e:
+                bad = np.isin(ids[rows], e.ids)
+                for v in step.values():
+                    v[bad] = np.nan
+                alive[rows[bad]] = False
+                for v in out.values():
+                    v[rows[bad], k:] = np.nan
+            for key in out:
+                out[key][rows, k] = step[key][:, 0]
+        return ~alive
 
 
 def _keep(traj, run: BatchRun, ids, out, bodies, lay: Layout, sens, dt: float, every: int) -> None:

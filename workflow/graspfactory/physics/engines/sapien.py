@@ -43,7 +43,7 @@ from scipy.spatial.transform import Rotation
 
 from ...grippers import Gripper
 from ..hand import LINK_INERTIA, VIRTUAL_MASS, HandModel, hand_model, pad_model
-from ..pads import SoftPad
+from ..pads import friction, hand_pads
 from ..protocol import (VIRTUAL, BatchRun, Check, ObjectModel, Outcome, open_width, per_gripper, principal_inertia,
                         world_from_gripper_start)
 from ..robust import NOMINAL, apply
@@ -392,10 +392,7 @@ class SoftFriction:
     @classmethod
     def for_hand(cls, obj: ObjectModel, gripper: Gripper, body, hand: Hand, params: dict) -> "SoftFriction":
         """The hand's two pads on the object (its simulated parts, or its exact surface)."""
-        pad = gripper.spec["pad"]
-        surface = obj.simulated_as(EXACT_SURFACE) == "surface"
-        geometry = {"mesh": obj.simulated_mesh()} if surface else {"hulls": obj.hulls}
-        pads = [SoftPad(pad["width"], pad["length"], sign, **geometry) for sign in (-1.0, 1.0)]
+        pads = hand_pads(gripper, obj, surface=obj.simulated_as(EXACT_SURFACE) == "surface")
         # the drive's frame on the pad: x into the pad (the left pad's link x points inward)
         turns = [sapien.Pose(q=[0.0, 0.0, 0.0, 1.0]), sapien.Pose()]
         return cls(body, pads, hand.pad_shapes, hand.anchors, turns, params["friction"], params["dt"])
@@ -422,22 +419,19 @@ class SoftFriction:
             if force[k] == 0 and self.limits[k] == 0:
                 continue  # still no contact: the drive, limited to nothing, stays as it was set
             frame_pose = anchor.entity_pose
-            lever, centre = 0.0, (0.0, 0.0)
-            if force[k] > 0:
-                pt = pad.patch(to_matrix(inv * frame_pose), force[k])
-                lever, centre = pt.lever, (float(pt.center[0]), float(pt.center[1]))
-            self.levers[k] = lever
-            frame = sapien.Pose([0.0, *centre]) * self.turn[k]
+            fr = friction(pad, to_matrix(inv * frame_pose), force[k], self.mu)
+            self.levers[k] = fr.lever
+            frame = sapien.Pose([0.0, *fr.center]) * self.turn[k]
             drive.set_pose_in_parent(frame)
             drive.set_pose_in_child(inv * frame_pose * frame)
             # SAPIEN 3.0.3 hands a drive's force limit to PhysX as an impulse per step (measured,
             # bench_anchors: a limit of mu N held a part past twice mu N; mu N dt slid it at mu N)
-            limit = self.mu * force[k] * self.dt
-            if limit != self.limits[k] or lever != self.last_levers[k]:
+            limit = fr.slide * self.dt
+            if limit != self.limits[k] or fr.lever != self.last_levers[k]:
                 drive.set_drive_property_y(0.0, SOFT_DAMPING[0], limit)
                 drive.set_drive_property_z(0.0, SOFT_DAMPING[0], limit)
-                drive.set_drive_property_twist(0.0, SOFT_DAMPING[1], limit * lever)
-                self.limits[k], self.last_levers[k] = limit, lever
+                drive.set_drive_property_twist(0.0, SOFT_DAMPING[1], fr.twist * self.dt)
+                self.limits[k], self.last_levers[k] = limit, fr.lever
 
 
 def _frame(R: np.ndarray, c: np.ndarray) -> np.ndarray:
