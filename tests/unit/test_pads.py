@@ -90,7 +90,8 @@ def test_a_cylinders_patch_grows_with_the_force():
 def test_soft_pad_on_either_side_and_on_a_mesh():
     """A pad on the left (its link's x outward, so the part lies at x > 0) sees the mirrored part
     as the right pad sees it; a part given as its mesh (simulated on its exact surface) makes the
-    same patch as its convex hull; a pad that has not moved keeps its gaps."""
+    same patch as its convex hull; a pad that has not moved, or moved along its normal only, keeps
+    its gaps (shifted by the move) and its patch."""
     import trimesh
 
     v = cube()
@@ -103,10 +104,17 @@ def test_soft_pad_on_either_side_and_on_a_mesh():
     assert a.lever == pytest.approx(b.lever) == pytest.approx(c.lever)
     assert a.area == pytest.approx(c.area)
     g = right.gaps(T)
-    assert right.gaps(T) is g  # reused
+    found = right._sorted
+    np.testing.assert_array_equal(right.gaps(T), g)  # reused
     T2 = np.eye(4)
-    T2[0, 3] = -0.001  # the pad 1 mm farther out on the part: found again
-    assert right.gaps(T2) is not g
+    T2[0, 3] = -0.001  # the pad 1 mm farther out along its normal: the same rays, 1 mm longer
+    fresh = pads.SoftPad(W, L, 1.0, hulls=[v])
+    np.testing.assert_allclose(right.gaps(T2), fresh.gaps(T2), atol=1e-12)
+    assert right._sorted is found and right.patch(T2, 50.0) == a
+    T3 = np.eye(4)
+    T3[1, 3] = 0.001  # 1 mm across the face: found again
+    right.gaps(T3)
+    assert right._sorted is not found
 
 
 def test_soft_pads_are_not_built_in_mjx(panda):

@@ -78,7 +78,11 @@ def hull_equations(vertices: np.ndarray) -> np.ndarray:
     """A convex part's half-spaces (m, 4): rows (n, b) with n . x + b <= 0 inside."""
     from scipy.spatial import ConvexHull
 
-    return np.asarray(ConvexHull(np.asarray(vertices, dtype=np.float64)).equations)
+    eq = np.asarray(ConvexHull(np.asarray(vertices, dtype=np.float64)).equations)
+    # a flat facet comes as several triangles, each with the facet's plane: one row per plane
+    # (the same half-spaces, so the same gaps, for fewer rows)
+    _, first = np.unique(np.round(eq, 12), axis=0, return_index=True)
+    return eq[np.sort(first)]
 
 
 def gaps(hulls: list[np.ndarray], origins: np.ndarray, direction: np.ndarray) -> np.ndarray:
@@ -170,11 +174,15 @@ def uniform_rectangle_lever(half_a: float, half_b: float) -> float:
 #: the face is met where it enters, not where it leaves (an engine's contact sinks by a fraction of
 #: a millimetre; a part deeper than this is met only behind it)
 BEHIND = 0.005
-#: m and rad: a pad whose pose on the part moved less than this since its gaps were found keeps
-#: them (numerical: a tenth of the pad's smallest cell; and no entry of the rotation moved by more
-#: than 0.2 degrees' worth, a turn of 0.2 to 0.35 degrees by its axis, which moves a pad's corner
-#: 0.05 to 0.08 mm)
-REUSE_SHIFT, REUSE_TURN = 5e-5, np.radians(0.2)
+#: m: a pad that moved across its face by less than this since its gaps were found keeps them
+#: (numerical: a tenth of the pad's smallest cell; across a flat face the gaps do not change)
+REUSE_SHIFT = 5e-5
+#: m: ... and that turned by so little that its face's farthest cell moved less than this along
+#: the normal. Numerical: a face's compression is 17 um at 10 N on the Panda's pad (E = 3.62 MPa,
+#: a 2 mm layer; 60 um at 35 N), so a tilt of this much changes its pressure by 3 % at most; a
+#: turn's tolerance in degrees would not say so (0.2 degrees tilts a pad's corner by 50 um, the
+#: whole compression)
+REUSE_GAP = 5e-7
 #: a pad that has not moved keeps its patch while its force stays within this share of the force
 #: the patch was found for (numerical: a face's lever does not depend on the force, a cylinder's
 #: strip widens as its cube root, 0.7 % here)
@@ -195,7 +203,7 @@ class SoftPad:
         # the face's cells in the link's frame: behind the face, the rays outward (towards the part)
         self.origins = np.column_stack([np.full(len(self.yz), self.sign * BEHIND), self.yz])
         self.direction = np.array([-self.sign, 0.0, 0.0])
-        self.reach = BEHIND + float(np.hypot(width, length))  # how far a cell's ray may matter
+        self.reach = 0.5 * float(np.hypot(width, length))  # how far from the face's axis a cell's ray lies
         if mesh is not None:
             import trimesh
 
@@ -212,10 +220,16 @@ class SoftPad:
         """m: how far each cell of the face sees the part beyond it (inf: nowhere)."""
         T = np.asarray(object_from_pad, dtype=np.float64)
         if self._pose is not None:
-            # a turn of a radians moves the rotation's entries by at most a: one test for both
-            d = np.abs(T[:3] - self._pose[:3])
-            if d[:, 3].max() < REUSE_SHIFT and d[:, :3].max() < REUSE_TURN:
-                return self._g
+            # the pad's move since its gaps were found, in its own frame: along its normal (x) a
+            # cell's ray stays on its line, so its gap changes by the move and the patch (which
+            # reads the gaps beyond the nearest) not at all; across the face or turned, it keeps
+            # them within REUSE_SHIFT and REUSE_GAP (a turn of a radians moves the rotation's
+            # entries by at most a, and a point at r from the face's centre by at most a r)
+            R0 = self._pose[:3, :3]
+            turn = np.abs(R0.T @ T[:3, :3] - np.eye(3)).max()
+            move = R0.T @ (T[:3, 3] - self._pose[:3, 3])
+            if turn * self.reach < REUSE_GAP and abs(move[1]) < REUSE_SHIFT and abs(move[2]) < REUSE_SHIFT:
+                return self._g + self.sign * move[0]
         o = self.origins @ T[:3, :3].T + T[:3, 3]
         u = T[:3, :3] @ self.direction
         if self.mesh is not None:
@@ -224,8 +238,14 @@ class SoftPad:
             if len(ray):
                 g[ray] = (loc - o[ray]) @ u
         else:
+            # the parts whose bounding spheres reach the rays' prism (its axis through the face's
+            # centre along the rays, at any distance: so that a move along the normal keeps them)
             centre = T[:3, 3]
-            near = [eq for eq, (c, r) in zip(self.hulls, self.spheres) if np.linalg.norm(c - centre) <= r + self.reach]
+            near = []
+            for eq, (c, r) in zip(self.hulls, self.spheres):
+                d = c - centre
+                if np.linalg.norm(d - (d @ u) * u) <= r + self.reach:
+                    near.append(eq)
             g = gaps(near, o, u) if near else np.full(len(o), np.inf)
         self._pose, self._g, self._last = T.copy(), g - BEHIND, None
         self._sorted = _nearest_first(self.yz, self._g)  # for the depth's search (:meth:`patch`)

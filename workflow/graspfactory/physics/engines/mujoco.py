@@ -158,6 +158,13 @@ def add_soft_friction(spec, pad_body, part_body, name: str, solref=None, solimp=
             tendon.solimp_friction = list(solimp)
 
 
+def _rigid_inverse(T: np.ndarray) -> np.ndarray:
+    inv = np.eye(4)
+    inv[:3, :3] = T[:3, :3].T
+    inv[:3, 3] = -T[:3, :3].T @ T[:3, 3]
+    return inv
+
+
 class SoftFriction:
     """Soft pads in MuJoCo: each pad's friction (``physics.pads.friction``: mu N along the face,
     mu N r_t about its normal, at the patch's centre) as its tendons' dry friction
@@ -187,7 +194,7 @@ class SoftFriction:
         (ntendon): ``body`` the object body's pose in the world (4 x 4: the part's sites are in
         it), ``mesh`` its mesh frame's (the pads' geometry is in it), ``pad_frames`` each pad
         body's, ``forces`` each pad box's normal force (N), ``mu`` the world's friction."""
-        inv_mesh, inv_body = np.linalg.inv(mesh), np.linalg.inv(body)
+        inv_mesh, inv_body = _rigid_inverse(mesh), _rigid_inverse(body)
         for k, (pad, T, f) in enumerate(zip(self.pads, pad_frames, forces)):
             if f <= 0 and frictionloss[self.tendons[k][0]] == 0:
                 continue  # still no contact: nothing to move
@@ -627,14 +634,17 @@ class _SoftBatch:
         self.box = [sens["left_box"], sens["right_box"]]
         self.mesh = (sens["obj_pos"], sens["obj_quat"])
 
-    def set(self, w: int) -> None:
-        """World ``w``'s pads' friction, from its current data."""
-        sd = self.sd[w]
-        T = _matrices(self.xpos[w, self.bodies], self.xquat[w, self.bodies])
-        mesh = _matrices(sd[self.mesh[0]][None], sd[self.mesh[1]][None])[0]
-        forces = [float(np.linalg.norm(sd[b][1:4])) if sd[b][0] > 0 else 0.0 for b in self.box]
-        self.friction[w].set(self.site_pos[w], self.frictionloss[w], T[0], mesh, list(T[1:]), forces,
-                             float(self.mu[w]))
+    def set(self, ws: np.ndarray) -> None:
+        """The worlds ``ws``' pads' friction, from their current data."""
+        sd = self.sd[ws]
+        T = _matrices(self.xpos[ws][:, self.bodies].reshape(-1, 3), self.xquat[ws][:, self.bodies].reshape(-1, 4))
+        T = T.reshape(len(ws), len(self.bodies), 4, 4)
+        mesh = _matrices(sd[:, self.mesh[0]], sd[:, self.mesh[1]])
+        found = np.stack([sd[:, b][:, 0] > 0 for b in self.box], axis=1)
+        forces = np.where(found, np.stack([np.linalg.norm(sd[:, b][:, 1:4], axis=1) for b in self.box], axis=1), 0.0)
+        for r, w in enumerate(ws):
+            self.friction[w].set(self.site_pos[w], self.frictionloss[w], T[r, 0], mesh[r], list(T[r, 1:]),
+                                 forces[r].tolist(), float(self.mu[w]))
 
     def chunk(self, ids: np.ndarray, control: np.ndarray, record: tuple, out: dict) -> np.ndarray:
         """Step the worlds ``ids`` one chunk (``control``: (len(ids), every, nu)), recording into
@@ -647,8 +657,7 @@ class _SoftBatch:
             rows = np.flatnonzero(alive)
             if not len(rows):
                 break
-            for r in rows:
-                self.set(int(ids[r]))
+            self.set(ids[rows])
             step = {key: np.empty((len(rows), 1, *self.trailing[key])) for key in out}
             try:
                 self.batch.rollout(1, control=control[rows, k:k + 1], record=record, ids=ids[rows], out=step)
