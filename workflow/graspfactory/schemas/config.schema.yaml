@@ -1156,13 +1156,15 @@ properties:
         x-source: >
           box: every label so far. soft: measured in SAPIEN and MuJoCo (bench/studies/bench_anchors.py, pads
           soft: a face's twist 1.04-1.12 times a uniformly pressed pad's, an edge's less, a corner's less
-          still, the slide mu N; docs/decisions.md, 2026-12-25), built in the SAPIEN engine only so far
+          still, the slide mu N; docs/decisions.md, 2026-12-25), built in the SAPIEN and MuJoCo engines
+          (MJX builds box only)
         description: >
           How a pad's friction acts. box: the engine's contact friction on the pad's box (PhysX resists twist
           at two anchors, MuJoCo at its contact points: a flat pad's corners). soft: the pad's contact carries
           the normal force only, and its friction is one soft-finger contact at the centre of its patch
           (physics.pads: the elastomer as an elastic foundation under that force): mu N along the face, mu N
-          r_t about its normal, r_t the patch's lever. Needs pad_tiles [1, 1].
+          r_t about its normal, r_t the patch's lever (SAPIEN: a D6 drive from the pad to the part; MuJoCo:
+          spatial tendons through the patch's centre with that dry friction). Needs pad_tiles [1, 1].
       pad_tiles:
         type: [array, object]
         items: {type: integer, minimum: 1}
