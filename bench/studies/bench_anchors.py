@@ -350,12 +350,11 @@ class _Soft:
     the patch's levers while the pad carried a force."""
 
     def __init__(self, gripper, case: str, mu: float):
-        from graspfactory.physics.pads import SoftPad
+        from graspfactory.physics.pads import hand_pads
 
-        pad = gripper.spec["pad"]
-        self.width, self.length, self.mu = float(pad["width"]), float(pad["length"]), float(mu)
-        # the pad fixed in the world at the origin, its normal into the pad along +x
-        self.pad = SoftPad(self.width, self.length, 1.0, hulls=[part_hull(case)])
+        self.mu = float(mu)
+        # the right pad (its normal into the pad along +x), fixed in the world at the origin
+        self.pad = hand_pads(gripper, hulls=[part_hull(case)])[1]
         self.levers: list[float] = []
 
 

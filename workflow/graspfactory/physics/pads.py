@@ -264,11 +264,6 @@ class SoftPad:
         self._last = _solve(self._sorted, self.cell, force, self.modulus, self.layer)
         return self._last
 
-    @property
-    def least_lever(self) -> float:
-        """m: the smallest lever a patch is given (a single cell's, :func:`patch`)."""
-        return _least_lever(self.cell)
-
 
 def hand_pads(gripper, obj=None, surface: bool = False, hulls: list | None = None) -> list[SoftPad]:
     """The hand's two pads (left, right, as the hand description orders them: ``sign`` -1, +1) on

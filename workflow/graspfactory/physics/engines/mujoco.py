@@ -128,7 +128,8 @@ SOFT_TENDONS = ("y", "z", "twist")
 #: held part creep under a load below the limit, which a pad's dry friction does not (measured,
 #: bench_anchors pads soft: at the contacts' 0.97 a part had slid 1 mm at 0.6 mu N)
 SOFT_SOLIMP = (0.9999, 0.9999, 0.001, 0.5, 2.0)
-_TWIST_SITES = ("pad1", "part1", "part2", "pad2")
+#: each tendon's sites, in its path's order (``pad...`` on the pad's body, ``part...`` on the part's)
+_SOFT_SITES = {"y": ("pad", "part"), "z": ("pad", "part"), "twist": ("pad1", "part1", "part2", "pad2")}
 
 
 def add_soft_friction(spec, pad_body, part_body, name: str, solref=None, solimp=SOFT_SOLIMP) -> None:
@@ -142,14 +143,12 @@ def add_soft_friction(spec, pad_body, part_body, name: str, solref=None, solimp=
     the contacts' in the engine; ``solimp``, :data:`SOFT_SOLIMP`). The pad's box must then be
     frictionless."""
     for t in SOFT_TENDONS:
-        sites = [("pad", pad_body), ("part", part_body)] if t != "twist" else \
-            [(n, pad_body if n.startswith("pad") else part_body) for n in _TWIST_SITES]
-        for n, body in sites:
+        for n in _SOFT_SITES[t]:
             # away from the body's frame: MuJoCo places a site compiled at its body's frame there
             # (site_sameframe), whatever site_pos says later
-            body.add_site(name=f"{name}_{t}_{n}", pos=[SOFT_ARM] * 3)
+            (pad_body if n.startswith("pad") else part_body).add_site(name=f"{name}_{t}_{n}", pos=[SOFT_ARM] * 3)
         tendon = spec.add_tendon(name=f"{name}_{t}")
-        for n, _ in sites:
+        for n in _SOFT_SITES[t]:
             tendon.wrap_site(f"{name}_{t}_{n}")
         tendon.frictionloss = 0.0
         if solref is not None:
@@ -159,6 +158,7 @@ def add_soft_friction(spec, pad_body, part_body, name: str, solref=None, solimp=
 
 
 def _rigid_inverse(T: np.ndarray) -> np.ndarray:
+    """A rigid transform's inverse (its rotation transposed), per step without a general inverse."""
     inv = np.eye(4)
     inv[:3, :3] = T[:3, :3].T
     inv[:3, 3] = -T[:3, :3].T @ T[:3, 3]
@@ -178,10 +178,9 @@ class SoftFriction:
         tid = lambda n: mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_TENDON, n)  # noqa: E731
         self.pads = pads
         self.tendons = [[tid(f"{n}_{t}") for t in SOFT_TENDONS] for n in names]
-        self.sites = [[sid(f"{n}_{t}_{s}") for t in SOFT_TENDONS for s in (("pad", "part") if t != "twist" else _TWIST_SITES)]
-                      for n in names]
-        self.on_part = np.array([s.startswith("part") for t in SOFT_TENDONS
-                                 for s in (("pad", "part") if t != "twist" else _TWIST_SITES)])
+        sites = [(t, n) for t in SOFT_TENDONS for n in _SOFT_SITES[t]]
+        self.sites = [[sid(f"{pad}_{t}_{n}") for t, n in sites] for pad in names]
+        self.on_part = np.array([n.startswith("part") for _, n in sites])
         L = SOFT_ARM
         y, z = np.array([0.0, 1.0, 0.0]), np.array([0.0, 0.0, 1.0])
         #: each site's place in the pad's frame, from the patch's centre
@@ -219,7 +218,7 @@ def model_spec(obj: ObjectModel, gripper: Gripper, params: dict, sensors: bool =
     with them to a shape class's number of parts (so that one compile serves many objects).
 
     Soft pads (``evaluate.pad_model`` soft): each pad's box (``{pad}_box``) and the object's geoms
-    and the object's geoms frictionless, each pad's friction :func:`add_soft_friction`'s (named
+    frictionless, each pad's friction :func:`add_soft_friction`'s (named
     after the pad), and a contact sensor per pad's box (``{side}_box``: the normal force its
     friction takes)."""
     import mujoco
@@ -535,11 +534,12 @@ def simulate_batch(obj: ObjectModel, gripper: Gripper, poses: np.ndarray, widths
     run = BatchRun(gripper, params, protocol, dt, every, st.start_q, st.gains, st.limit, st.obj_radius)
     sens = lay.sens
     sd = batch.bind("sensordata")  # bound before the call that fills it
-    soft = _SoftBatch(batch, st, obj, gripper, trailing={"sensordata": (m.nsensordata,), "xpos": (m.nbody, 3),
-                                                          "xquat": (m.nbody, 4)}) \
-        if pad_model(params, gripper) == "soft" else None
-    if soft is not None and probe is not None:
-        raise ValueError("a probe records whole chunks; soft pads step one step at a time (not built together)")
+    trailing = {"sensordata": (m.nsensordata,), "xpos": (m.nbody, 3), "xquat": (m.nbody, 4)}
+    soft = None
+    if pad_model(params, gripper) == "soft":
+        if probe is not None:
+            raise ValueError("a probe records whole chunks; soft pads step one step at a time (not built together)")
+        soft = _SoftBatch(batch, st, obj, gripper, trailing)  # its fields bound before the call that fills them
     batch.forward()
     deep = sd[:, sens["deepest"]]
     run.initial(np.arange(n), np.where(deep[:, 0] > 0, deep[:, 1], 0.0))
@@ -551,7 +551,6 @@ def simulate_batch(obj: ObjectModel, gripper: Gripper, poses: np.ndarray, widths
         traj = [{"object": [], "links": [], "phase": [], "time": [], "force": [], "link_names": names,
                  "link_boxes": boxes} for _ in range(n)]
     extra = tuple(probe[0]) if probe is not None else ()
-    trailing = {"sensordata": (m.nsensordata,), "xpos": (m.nbody, 3), "xquat": (m.nbody, 4)}
     while run.running.any():
         ids = np.flatnonzero(run.running)
         fingers, hand, gravity = run.chunk(ids)
@@ -606,7 +605,9 @@ def simulate_batch(obj: ObjectModel, gripper: Gripper, poses: np.ndarray, widths
 
 
 def _matrices(pos: np.ndarray, quat_wxyz: np.ndarray) -> np.ndarray:
-    """(k, 4, 4) poses from MuJoCo's positions and unit quaternions (w x y z)."""
+    """(k, 4, 4) poses from MuJoCo's positions and unit quaternions (w x y z), every step of a soft
+    batch: :func:`_poses` without its checks and scipy's normalisation (the worlds stepped are
+    finite)."""
     w, x, y, z = np.moveaxis(np.asarray(quat_wxyz, dtype=np.float64), -1, 0)
     T = np.zeros((len(w), 4, 4))
     T[:, 0] = np.stack([1 - 2 * (y * y + z * z), 2 * (x * y - w * z), 2 * (x * z + w * y), pos[:, 0]], axis=1)

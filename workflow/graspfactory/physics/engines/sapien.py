@@ -418,12 +418,12 @@ class SoftFriction:
         for k, (pad, anchor, drive) in enumerate(zip(self.pads, self.anchors, self.drives)):
             if force[k] == 0 and self.limits[k] == 0:
                 continue  # still no contact: the drive, limited to nothing, stays as it was set
-            frame_pose = anchor.entity_pose
-            fr = friction(pad, to_matrix(inv * frame_pose), force[k], self.mu)
+            part_from_pad = inv * anchor.entity_pose
+            fr = friction(pad, to_matrix(part_from_pad), force[k], self.mu)
             self.levers[k] = fr.lever
             frame = sapien.Pose([0.0, *fr.center]) * self.turn[k]
             drive.set_pose_in_parent(frame)
-            drive.set_pose_in_child(inv * frame_pose * frame)
+            drive.set_pose_in_child(part_from_pad * frame)
             # SAPIEN 3.0.3 hands a drive's force limit to PhysX as an impulse per step (measured,
             # bench_anchors: a limit of mu N held a part past twice mu N; mu N dt slid it at mu N)
             limit = fr.slide * self.dt
