@@ -89,23 +89,57 @@ def gaps(hulls: list[np.ndarray], origins: np.ndarray, direction: np.ndarray) ->
     """How far (m) each ray from ``origins`` (n, 3) along the unit ``direction`` goes before it
     enters any of the convex ``hulls`` (their :func:`hull_equations`); negative where its origin
     is inside one (by how far back it entered), inf where it meets none."""
+    best = np.full(len(origins), np.inf)
+    for _, planes in stack(hulls):
+        best = np.minimum(best, _stacked_gaps(planes, origins, direction))
+    return best
+
+
+#: :func:`stack` pads a hull's planes to at most this many times its own count (numerical: the
+#: padded rows cost as much as real ones, a group costs a few numpy calls)
+PAD_WASTE = 1.5
+
+
+def stack(hulls: list[np.ndarray]) -> list[tuple[np.ndarray, np.ndarray]]:
+    """The ``hulls``' half-spaces in groups of hulls with about as many planes: each group's
+    hulls (their indices) and their planes in one array (hulls, most planes, 4), a hull with
+    fewer planes filled with rows that bound nothing (0 . x - 1 <= 0: every ray lies inside,
+    neither entering nor leaving; a zero normal marks them)."""
+    counts = np.array([len(eq) for eq in hulls])
+    groups, start = [], None
+    for i in np.argsort(counts, kind="stable"):
+        if start is None or counts[i] > PAD_WASTE * start:
+            groups.append([])
+            start = counts[i]
+        groups[-1].append(i)
+    out = []
+    for idx in groups:
+        planes = np.zeros((len(idx), counts[idx[-1]], 4))
+        planes[:, :, 3] = -1.0
+        for row, i in enumerate(idx):
+            planes[row, :counts[i]] = hulls[i]
+        out.append((np.array(idx), planes))
+    return out
+
+
+def _stacked_gaps(eq: np.ndarray, origins: np.ndarray, direction: np.ndarray) -> np.ndarray:
+    """:func:`gaps` on one group of :func:`stack` (its planes, hulls by rows), every hull at
+    once: a ray enters a convex hull at its last entering plane, leaves it at its first leaving
+    one."""
     o = np.asarray(origins, dtype=np.float64)
     u = np.asarray(direction, dtype=np.float64)
-    best = np.full(len(o), np.inf)
-    for eq in hulls:
-        n, b = eq[:, :3], eq[:, 3]
-        nu = n @ u  # (m,)
-        s = o @ n.T + b  # (n, m): > 0 outside the plane
-        with np.errstate(divide="ignore", invalid="ignore"):
-            t = -s / nu
-        entering, leaving = nu < 0, nu > 0
-        t_in = np.where(entering, t, -np.inf).max(axis=1)
-        t_out = np.where(leaving, t, np.inf).min(axis=1)
-        # a ray parallel to a plane it lies outside never enters
-        blocked = ((np.abs(nu) <= 1e-15) & (s > 0)).any(axis=1)
-        hit = (t_in <= t_out) & (t_out >= 0) & ~blocked
-        best = np.where(hit, np.minimum(best, t_in), best)
-    return best
+    n, b = eq[..., :3], eq[..., 3:]
+    nu = n @ u  # (hulls, planes)
+    s = n @ o.T + b  # (hulls, planes, rays): > 0 outside the plane
+    with np.errstate(divide="ignore", invalid="ignore"):
+        t = -s / nu[..., None]
+    t_in = np.where((nu < 0)[..., None], t, -np.inf).max(axis=1)  # (hulls, rays)
+    t_out = np.where((nu > 0)[..., None], t, np.inf).min(axis=1)
+    hit = (t_in <= t_out) & (t_out >= 0)
+    parallel = (np.abs(nu) <= 1e-15) & n.any(axis=-1)
+    if parallel.any():  # a ray parallel to a plane it lies outside never enters
+        hit &= ~(parallel[..., None] & (s > 0)).any(axis=1)
+    return np.where(hit, t_in, np.inf).min(axis=0)
 
 
 def _nearest_first(yz: np.ndarray, g: np.ndarray) -> tuple:
@@ -213,7 +247,10 @@ class SoftPad:
             self.mesh = None
             vs = [np.asarray(v, dtype=np.float64) for v in hulls]
             self.hulls = [hull_equations(v) for v in vs]
-            self.spheres = [(v.mean(axis=0), float(np.linalg.norm(v - v.mean(axis=0), axis=1).max())) for v in vs]
+            self.groups = stack(self.hulls)
+            # each hull's bounding sphere: centre (h, 3), radius (h,)
+            self.centres = np.array([v.mean(axis=0) for v in vs])
+            self.radii = np.array([float(np.linalg.norm(v - c, axis=1).max()) for v, c in zip(vs, self.centres)])
         self._pose, self._g, self._sorted, self._last = None, None, None, None
 
     def gaps(self, object_from_pad: np.ndarray) -> np.ndarray:
@@ -240,13 +277,12 @@ class SoftPad:
         else:
             # the parts whose bounding spheres reach the rays' prism (its axis through the face's
             # centre along the rays, at any distance: so that a move along the normal keeps them)
-            centre = T[:3, 3]
-            near = []
-            for eq, (c, r) in zip(self.hulls, self.spheres):
-                d = c - centre
-                if np.linalg.norm(d - (d @ u) * u) <= r + self.reach:
-                    near.append(eq)
-            g = gaps(near, o, u) if near else np.full(len(o), np.inf)
+            d = self.centres - T[:3, 3]
+            near = np.linalg.norm(d - np.outer(d @ u, u), axis=1) <= self.radii + self.reach
+            g = np.full(len(o), np.inf)
+            for idx, planes in self.groups:
+                if near[idx].any():
+                    g = np.minimum(g, _stacked_gaps(planes[near[idx]], o, u))
         self._pose, self._g, self._last = T.copy(), g - BEHIND, None
         self._sorted = _nearest_first(self.yz, self._g)  # for the depth's search (:meth:`patch`)
         return self._g
