@@ -166,3 +166,21 @@ def test_sensitivity(tmp_path):
         assert all(f["object"] == SMOKE_OBJECT and f["row"] == 0 and f["failure"] in FAILURES for f in failed)
         if r["setting"] == "pose error":
             assert is_p(r["robotiq_2f85_mean_p"], 2)
+
+
+def test_held_boxes(tmp_path):
+    """The 2F-85's soft pads on one small box at 15 iterations: every case's share of its pads'
+    capacity, turn and creep; the summary counts what its cases say."""
+    d = run_bench("studies/bench_held_boxes.py", [], tmp_path)
+    assert d["criterion"] == {"turn_deg": 3.0, "creep_mm": 2.8} and d["held_share"] == 0.5
+    [s] = d["settings"]
+    assert (s["gripper"], s["pad_model"], s["position_iterations"]) == ("robotiq_2f85", "soft", 15)
+    rows, summ = s["cases"], s["summary"]
+    assert len(rows) == summ["cases"] == 2
+    for r in rows:
+        assert r["share"] > 0 and r["turn_deg"] >= 0 and r["creep_mm"] >= 0 and r["failure"] in FAILURES
+    held = [r for r in rows if r["share"] <= d["held_share"]]
+    assert summ["held_cases"] == len(held) and summ["successes"] == sum(r["success"] for r in rows)
+    assert summ["over_criterion"] == sum(not r["success"] or r["turn_deg"] > 3.0 or r["creep_mm"] > 2.8 for r in held)
+    if held:
+        assert summ["turn_max_deg"] == max(r["turn_deg"] for r in held)
