@@ -7,14 +7,14 @@ A converged solve holds them still; what they move is the solver's, not the phys
 
 Every case is a face grasp as ``bench_analytic.py`` builds them (closing along the box's x,
 approaching along +z, the tool centre point ``r`` along y from the centre of mass): boxes 30 and
-50 mm across the closing axis, 40, 80 and 160 mm along y, 50 mm along the approach; held at
-r = 0, 5 and 20 mm; 0.2 and 0.8 kg; friction 0.5 and 1.0. Each case's **share** of its pads'
-capacity is ``bench_analytic.limit_surface`` over the hand's motion (Coulomb and the face's
-uniform twist lever). Counted, per setting, over the cases held within half their capacity
-(share at most 0.5: no physics turns them): the most and the median they turn (degrees) and creep
-(mm, the grasp point's slip), and how many turn more than 3 degrees or creep more than 2.8 mm (the
-criterion by which the Panda's 40 iterations were chosen: docs/decisions.md, "The Panda at 40
-position iterations"); and how many of all cases the label calls a success.
+50 mm across the closing axis, 40, 80 and 160 mm along y, 50 mm along the approach; held at r = 0,
+5, 20 and 60 mm (less than half its length); 0.2 and 0.8 kg; friction 0.5 and 1.0. Each case's
+**share** of its pads' capacity is ``bench_analytic.limit_surface`` over the hand's motion
+(Coulomb and the face's uniform twist lever). Counted, per setting, over the cases held within
+half their capacity (share at most 0.5: no physics turns them): the most and the median they turn
+(degrees) and creep (mm, the grasp point's slip), and how many turn more than 3 degrees or creep
+more than 2.8 mm (the criterion by which the Panda's 40 iterations were chosen: docs/decisions.md,
+"The Panda at 40 position iterations"); and how many of all cases the label calls a success.
 
 The iteration count is the gripper's ``position_iterations`` (the box's too: PhysX solves a
 contact at the larger of its two bodies' counts). Writes bench/results/NAME.json.
@@ -49,7 +49,7 @@ REPO = Path(__file__).resolve().parents[2]
 WIDTHS = (0.03, 0.05)  # m across the closing axis
 LENGTHS = (0.04, 0.08, 0.16)  # m along y
 HEIGHT = 0.05  # m along the approach
-ARMS = (0.0, 0.005, 0.02)  # m from the centre of mass
+ARMS = (0.0, 0.005, 0.02, 0.06)  # m from the centre of mass (each less than half the box's length)
 MASSES = (0.2, 0.8)
 FRICTIONS = (0.5, 1.0)
 #: a case counted as held still by physics: within this share of its capacity
@@ -117,7 +117,7 @@ def main(argv: list[str] | None = None) -> int:
     args = parse(ap, argv, __file__)
     base = dict(load_config()["evaluate"], engine="sapien")
     result = {"params": base, "held_share": HELD_SHARE, "criterion": {"turn_deg": TURN_DEG, "creep_mm": CREEP_MM},
-              "settings": []}
+              "settings": [], "rows": [], "arm_rows": []}
     lines = []
     for gname in args.grippers:
         gripper = load_gripper(REPO / "data" / "grippers" / gname)
@@ -128,8 +128,12 @@ def main(argv: list[str] | None = None) -> int:
             params = dict(base, pad_model=model, position_iterations={gname: count})
             rows = run(gripper, params, grid, args.workers)
             s = summary(rows)
-            result["settings"].append({"gripper": gname, "pad_model": model, "position_iterations": count,
-                                       "summary": s, "cases": rows})
+            key = {"gripper": gname, "pad_model": model, "position_iterations": count}
+            result["settings"].append({**key, "summary": s, "cases": rows})
+            result["rows"].append({**key, **s})
+            for arm in ARMS:  # the same figures per lever arm
+                result["arm_rows"].append({**key, "lever_arm_mm": 1e3 * arm,
+                                           **summary([r for r in rows if r["lever_arm"] == arm])})
             lines.append({"gripper": gname, "pads": model, "iterations": count, **s})
             print(f"  {gname} {model} {count}: done", file=sys.stderr)
     print(table(lines, ["gripper", "pads", "iterations", "cases", "successes", "held_cases", "held_lost",

@@ -184,3 +184,6 @@ def test_held_boxes(tmp_path):
     assert summ["over_criterion"] == sum(not r["success"] or r["turn_deg"] > 3.0 or r["creep_mm"] > 2.8 for r in held)
     if held:
         assert summ["turn_max_deg"] == max(r["turn_deg"] for r in held)
+    assert d["rows"] == [{"gripper": "robotiq_2f85", "pad_model": "soft", "position_iterations": 15, **summ}]
+    arms = [r for r in d["arm_rows"] if r["cases"]]
+    assert sum(r["cases"] for r in arms) == summ["cases"] and sum(r["held_cases"] for r in arms) == summ["held_cases"]
