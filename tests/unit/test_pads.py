@@ -174,3 +174,32 @@ def test_soft_pads_fast_patch_is_the_patch(turn):
             assert fast.depth == pytest.approx(slow.depth, rel=1e-9)
             np.testing.assert_allclose(fast.center, slow.center, atol=1e-12)
             assert fast.area == pytest.approx(slow.area)
+
+
+def test_pad_rays_are_the_reference_casts():
+    """A pad's rays, cast at once on every convex part (hulls grouped and padded) and on an exact
+    surface (embree's faces, their planes read once), see the part where a ray cast on each hull
+    alone and trimesh's intersects_location see it, to the bit."""
+    import trimesh
+
+    rng = np.random.default_rng(3)
+    hulls = [rng.normal(size=(int(rng.integers(8, 40)), 3)) * 0.01 + rng.normal(size=3) * 0.006 for _ in range(5)]
+    cyl = trimesh.creation.cylinder(0.015, 0.05, sections=48)
+    hits = cyl_hits = 0
+    for k in range(20):
+        R = Rotation.random(random_state=k).as_matrix()
+        T = np.eye(4)
+        T[:3, :3], T[:3, 3] = R, R[:, 0] * 0.03 + rng.normal(size=3) * 0.004  # its rays towards the parts
+        pad = pads.SoftPad(0.02, 0.03, 1.0, hulls=hulls)
+        o = pad.origins @ R.T + T[:3, 3]
+        u = R @ pad.direction
+        alone = np.min([pads.gaps([pads.hull_equations(h)], o, u) for h in hulls], axis=0)
+        assert np.array_equal(pad.gaps(T), alone - pads.BEHIND)
+        hits += np.isfinite(alone).sum()
+        on_mesh = pads.SoftPad(0.02, 0.03, 1.0, mesh=(cyl.vertices, cyl.faces))
+        loc, ray, _ = cyl.ray.intersects_location(o, np.tile(u, (len(o), 1)), multiple_hits=False)
+        ref = np.full(len(o), np.inf)
+        ref[ray] = (loc - o[ray]) @ u
+        assert np.array_equal(on_mesh.gaps(T), ref - pads.BEHIND)
+        cyl_hits += np.isfinite(ref).sum()
+    assert hits > 5000 and cyl_hits > 5000  # most rays meet the parts

@@ -243,6 +243,10 @@ class SoftPad:
 
             self.mesh = trimesh.Trimesh(*mesh, process=False)
             self.hulls = None
+            # what trimesh's intersects_location reads on every call, read once: each face's
+            # plane (a corner and the normal), and its embree scene where it has one
+            self._planes = (self.mesh.triangles[:, 0, :].copy(), self.mesh.face_normals.copy())
+            self._scene = getattr(self.mesh.ray, "_scene", None)
         else:
             self.mesh = None
             vs = [np.asarray(v, dtype=np.float64) for v in hulls]
@@ -270,10 +274,7 @@ class SoftPad:
         o = self.origins @ T[:3, :3].T + T[:3, 3]
         u = T[:3, :3] @ self.direction
         if self.mesh is not None:
-            g = np.full(len(o), np.inf)
-            loc, ray, _ = self.mesh.ray.intersects_location(o, np.tile(u, (len(o), 1)), multiple_hits=False)
-            if len(ray):
-                g[ray] = (loc - o[ray]) @ u
+            g = self._mesh_gaps(o, u)
         else:
             # the parts whose bounding spheres reach the rays' prism (its axis through the face's
             # centre along the rays, at any distance: so that a move along the normal keeps them)
@@ -286,6 +287,26 @@ class SoftPad:
         self._pose, self._g, self._last = T.copy(), g - BEHIND, None
         self._sorted = _nearest_first(self.yz, self._g)  # for the depth's search (:meth:`patch`)
         return self._g
+
+    def _mesh_gaps(self, o: np.ndarray, u: np.ndarray) -> np.ndarray:
+        """The rays' first hits on the exact surface, as trimesh's ``intersects_location`` (first
+        hits only) finds them, to the bit: embree gives each ray's face, the face's plane its
+        point. Without embree, trimesh's own call."""
+        import trimesh
+
+        g = np.full(len(o), np.inf)
+        if self._scene is None:
+            loc, ray, _ = self.mesh.ray.intersects_location(o, np.tile(u, (len(o), 1)), multiple_hits=False)
+        else:
+            d = np.tile(trimesh.util.unitize(u[None]), (len(o), 1))  # trimesh unitizes each row
+            face = self._scene.run(o, d)
+            ray = np.flatnonzero(face != -1)
+            face = face[ray]
+            loc, valid = trimesh.intersections.planes_lines(self._planes[0][face], self._planes[1][face], o[ray], d[ray])
+            ray = ray[valid]
+        if len(ray):
+            g[ray] = (loc - o[ray]) @ u
+        return g
 
     def patch(self, object_from_pad: np.ndarray, force: float) -> Patch:
         """:func:`patch` on :meth:`gaps` with the pad at ``object_from_pad``, pressed by ``force``
