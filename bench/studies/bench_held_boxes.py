@@ -17,7 +17,9 @@ more than 2.8 mm (the criterion by which the Panda's 40 iterations were chosen: 
 "The Panda at 40 position iterations"); and how many of all cases the label calls a success.
 
 The iteration count is the gripper's ``position_iterations`` (the box's too: PhysX solves a
-contact at the larger of its two bodies' counts). Writes bench/results/NAME.json.
+contact at the larger of its two bodies' counts). ``--soft-damping LINEAR TWIST`` sets the SAPIEN
+engine's ``SOFT_DAMPING`` (its soft pads' drives: N s/m along the face, N m s/rad about the
+normal) for the run, a numerical constant studied here. Writes bench/results/NAME.json.
 
 ``--smoke`` (seconds, what the tests run): the 2F-85, one box, soft pads at 15 iterations.
 """
@@ -111,12 +113,19 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--iterations", nargs="+", type=int, default=[15, 30, 40, 60],
                     help="position iterations (each gripper's)")
     ap.add_argument("--workers", type=int, default=1, help="SAPIEN's processes (the results do not depend on them)")
+    ap.add_argument("--soft-damping", nargs=2, type=float, default=None, metavar=("LINEAR", "TWIST"),
+                    help="the SAPIEN engine's SOFT_DAMPING for this run (default: the engine's)")
     ap.add_argument("--name", default="held_boxes", help="bench/results/NAME.json")
     if "--smoke" in (sys.argv[1:] if argv is None else argv):
         ap.set_defaults(**SMOKE)
     args = parse(ap, argv, __file__)
     base = dict(load_config()["evaluate"], engine="sapien")
-    result = {"params": base, "held_share": HELD_SHARE, "criterion": {"turn_deg": TURN_DEG, "creep_mm": CREEP_MM},
+    from graspfactory.physics.engines import sapien as engine
+
+    if args.soft_damping is not None:  # before any worker forks: they inherit it
+        engine.SOFT_DAMPING = tuple(args.soft_damping)
+    result = {"params": base, "soft_damping": list(engine.SOFT_DAMPING), "held_share": HELD_SHARE,
+              "criterion": {"turn_deg": TURN_DEG, "creep_mm": CREEP_MM},
               "settings": [], "rows": [], "arm_rows": []}
     lines = []
     for gname in args.grippers:

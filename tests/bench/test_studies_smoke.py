@@ -173,6 +173,7 @@ def test_held_boxes(tmp_path):
     capacity, turn and creep; the summary counts what its cases say."""
     d = run_bench("studies/bench_held_boxes.py", [], tmp_path)
     assert d["criterion"] == {"turn_deg": 3.0, "creep_mm": 2.8} and d["held_share"] == 0.5
+    assert d["soft_damping"] == [1e6, 1e3]  # the engine's own
     [s] = d["settings"]
     assert (s["gripper"], s["pad_model"], s["position_iterations"]) == ("robotiq_2f85", "soft", 15)
     rows, summ = s["cases"], s["summary"]
