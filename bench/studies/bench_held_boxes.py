@@ -44,6 +44,7 @@ from bench_analytic import (grasp, hand_motion, inertia_about_closing_axis, limi
 from graspfactory.config import load_config  # noqa: E402
 from graspfactory.grippers import load_gripper  # noqa: E402
 from graspfactory.physics.protocol import squeeze_force  # noqa: E402
+from graspfactory.physics.engines import sapien as engine  # noqa: E402
 from graspfactory.physics.robust import Trial  # noqa: E402
 from graspfactory.physics.stages import evaluate_grasps, protocol_for  # noqa: E402
 
@@ -120,8 +121,6 @@ def main(argv: list[str] | None = None) -> int:
         ap.set_defaults(**SMOKE)
     args = parse(ap, argv, __file__)
     base = dict(load_config()["evaluate"], engine="sapien")
-    from graspfactory.physics.engines import sapien as engine
-
     if args.soft_damping is not None:  # before any worker forks: they inherit it
         engine.SOFT_DAMPING = tuple(args.soft_damping)
     result = {"params": base, "soft_damping": list(engine.SOFT_DAMPING), "held_share": HELD_SHARE,
