@@ -140,7 +140,7 @@ def main(argv: list[str] | None = None) -> int:
             result["settings"].append({**key, "summary": s, "cases": rows})
             result["rows"].append({**key, **s})
             for arm in ARMS:  # the same figures per lever arm
-                result["arm_rows"].append({**key, "lever_arm_mm": 1e3 * arm,
+                result["arm_rows"].append({**key, "lever_arm_mm": int(round(1e3 * arm)),
                                            **summary([r for r in rows if r["lever_arm"] == arm])})
             lines.append({"gripper": gname, "pads": model, "iterations": count, **s})
             print(f"  {gname} {model} {count}: done", file=sys.stderr)
