@@ -360,7 +360,9 @@ def build_hand(scene: sapien.Scene, gripper: Gripper, world_from_gripper: np.nda
 
 #: soft pads' drives: damping along the face (N s/m) and about its normal (N m s/rad), against a
 #: relative velocity of 0. Numerical: large, so that a part the friction holds creeps slower than
-#: 1e-4 m/s and 1e-3 rad/s at the drives' limits (bench/studies/bench_anchors.py, pads soft)
+#: 1e-4 m/s and 1e-3 rad/s at the drives' limits (bench/studies/bench_anchors.py, pads soft). In
+#: the hand a held part creeps more, with its load: the drives are not converged within the step
+#: (bench/studies/bench_held_boxes.py, --soft-damping; docs/decisions.md, 2026-12-25)
 SOFT_DAMPING = (1e6, 1e3)
 
 
