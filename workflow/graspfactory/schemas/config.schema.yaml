@@ -1110,7 +1110,10 @@ properties:
           the smallest count tried at which they stop turning (about 1.8 times the CPU time of 15). The
           2F-85 (with PCM) holds its boxes at 15 within 0.1 mm and 0.1 degrees; on the default objects'
           grasps its labels do not converge with the count at this step (a few grasps flip between 15,
-          30 and 60: docs/decisions.md, 2026-12-25)
+          30 and 60: docs/decisions.md, 2026-12-25). On a wider set (bench/studies/bench_held_boxes.py:
+          boxes up to 60 mm off their centre of mass and 0.8 kg, within half their pads' capacity) 3 of
+          the Panda's 62 still break that criterion at 40, 22 at 30 and 8 at 60: its solve is not
+          monotone in the count, and 40 is the best count tried, not a converged one
         description: >
           PhysX position iterations per step (the object and the hand; PhysX solves a contact at the larger
           of its two bodies' counts), one number for every gripper or one per gripper (others:
