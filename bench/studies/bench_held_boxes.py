@@ -126,7 +126,6 @@ def main(argv: list[str] | None = None) -> int:
     result = {"params": base, "soft_damping": list(engine.SOFT_DAMPING), "held_share": HELD_SHARE,
               "criterion": {"turn_deg": TURN_DEG, "creep_mm": CREEP_MM},
               "settings": [], "rows": [], "arm_rows": []}
-    lines = []
     for gname in args.grippers:
         gripper = load_gripper(REPO / "data" / "grippers" / gname)
         grid = cases(gripper, base)
@@ -142,10 +141,10 @@ def main(argv: list[str] | None = None) -> int:
             for arm in ARMS:  # the same figures per lever arm
                 result["arm_rows"].append({**key, "lever_arm_mm": int(round(1e3 * arm)),
                                            **summary([r for r in rows if r["lever_arm"] == arm])})
-            lines.append({"gripper": gname, "pads": model, "iterations": count, **s})
             print(f"  {gname} {model} {count}: done", file=sys.stderr)
-    print(table(lines, ["gripper", "pads", "iterations", "cases", "successes", "held_cases", "held_lost",
-                        "over_criterion", "turn_median_deg", "turn_max_deg", "creep_median_mm", "creep_max_mm"]))
+    print(table(result["rows"], ["gripper", "pad_model", "position_iterations", "cases", "successes", "held_cases",
+                                 "held_lost", "over_criterion", "turn_median_deg", "turn_max_deg", "creep_median_mm",
+                                 "creep_max_mm"]))
     print("json:", write_json(args.name, result, args))
     return 0
 

@@ -242,7 +242,6 @@ class SoftPad:
             import trimesh
 
             self.mesh = trimesh.Trimesh(*mesh, process=False)
-            self.hulls = None
             # what trimesh's intersects_location reads on every call, read once: each face's
             # plane (a corner and the normal), and its embree scene where it has one
             self._planes = (self.mesh.triangles[:, 0, :].copy(), self.mesh.face_normals.copy())
@@ -250,8 +249,7 @@ class SoftPad:
         else:
             self.mesh = None
             vs = [np.asarray(v, dtype=np.float64) for v in hulls]
-            self.hulls = [hull_equations(v) for v in vs]
-            self.groups = stack(self.hulls)
+            self.groups = stack([hull_equations(v) for v in vs])
             # each hull's bounding sphere: centre (h, 3), radius (h,)
             self.centres = np.array([v.mean(axis=0) for v in vs])
             self.radii = np.array([float(np.linalg.norm(v - c, axis=1).max()) for v, c in zip(vs, self.centres)])
