@@ -468,6 +468,18 @@ def test_soft_pads_hold_a_face_grasp(panda, params):
     assert isinstance(world.soft.drives[0].parent, sapien.physx.PhysxArticulationLinkComponent)
 
 
+def test_soft_pads_hold_a_long_box_off_its_centre_of_mass(robotiq, params):
+    """The 2F-85's soft pads hold a long box (1 kg, 160 mm) 60 mm off its centre of mass at friction
+    1.0, a third of their capacity (bench_analytic's limit surface): it must not turn in the hand.
+    With the drives moving the hand too it turned 0.06 rad (creeping 0.03 rad/s, the drives
+    unconverged within the step); moving the part alone, 0.005 (SOFT_MASS_SCALES)."""
+    p = dict(params, pad_model="soft", friction=1.0)
+    o = simulate(box_model((0.04, 0.16, 0.05), mass=1.0), robotiq, face_grasp(robotiq, 0.04, offset=(0.0, 0.06, 0.0)),
+                 0.04, p, protocol_for(p, robotiq))
+    assert o.success, o
+    assert o.slip_rotation < 0.02, o
+
+
 def test_soft_pads_friction_is_the_drives(panda, params, monkeypatch):
     """With soft pads the pads' boxes and the part are frictionless: drives limited to 0 let a
     face grasp drop a box that touches the pads only (12 mm tall, under the pads' 18.5 mm; the

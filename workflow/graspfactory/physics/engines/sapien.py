@@ -360,10 +360,21 @@ def build_hand(scene: sapien.Scene, gripper: Gripper, world_from_gripper: np.nda
 
 #: soft pads' drives: damping along the face (N s/m) and about its normal (N m s/rad), against a
 #: relative velocity of 0. Numerical: large, so that a part the friction holds creeps slower than
-#: 1e-4 m/s and 1e-3 rad/s at the drives' limits (bench/studies/bench_anchors.py, pads soft). In
-#: the hand a held part creeps more, with its load: the drives are not converged within the step
-#: (bench/studies/bench_held_boxes.py, --soft-damping; docs/decisions.md, 2026-12-25)
+#: 1e-4 m/s and 1e-3 rad/s at the drives' limits (bench/studies/bench_anchors.py, pads soft);
+#: more damping holds a part in the hand no better (bench/studies/bench_held_boxes.py,
+#: --soft-damping; docs/decisions.md, 2026-12-25)
 SOFT_DAMPING = (1e6, 1e3)
+#: the soft drives' inverse mass and inertia scales, (the hand's anchor, the part): the drive
+#: moves the part alone. Numerical, for the solve's convergence: with both bodies free (1, 1) the
+#: drives, solved in turn with the hand's linkage, its drives and the pads' contacts, do not
+#: converge within the step, and a part held well within its pads' capacity creeps (the 2F-85's
+#: long box, 1 kg at 60 mm: 0.033 rad/s; with (0, 1) 0.003; the box pads 0.0004). What it leaves
+#: out: the friction's reaction on the hand (at most mu N along each pad's face and mu N r_t about
+#: its normal). The hand's joints are held by position drives; on the Panda that reaction is
+#: across its fingers' travel, which it cannot open or close; on the 2F-85 it would load the
+#: linkage about its drivers, which only the pads' normal force now does (docs/decisions.md,
+#: 2026-12-25, "The soft drives move the part alone")
+SOFT_MASS_SCALES = (0.0, 1.0)
 
 
 class SoftFriction:
@@ -371,7 +382,7 @@ class SoftFriction:
     anchor link to the part, at the centre of the pad's patch (:class:`~..pads.SoftPad`), x along
     the pad's normal: velocity drives (target 0) along the face limited to mu N and about the
     normal limited to mu N r_t, N the normal force the pad's box (``shapes``) carried on the last
-    step. :meth:`update` sets them; call it before every step. ``turns``: each pad's drive frame
+    step, acting on the part alone (:data:`SOFT_MASS_SCALES`). :meth:`update` sets them; call it before every step. ``turns``: each pad's drive frame
     in its anchor's (x into the pad). Each axis is limited on its own (PhysX's D6 drives), so a
     slide along the face's diagonal is resisted up to sqrt(2) mu N, and a slide and a twist
     together are not held to one limit surface: known, not yet mended."""
@@ -387,6 +398,8 @@ class SoftFriction:
             d.set_limit_twist(-np.inf, np.inf)  # SAPIEN limits it to a quarter turn by default
             d.set_limit_cone(np.pi, np.pi)
             d.set_drive_velocity_target(np.zeros(3), np.zeros(3))
+            d.set_inv_mass_scales(*SOFT_MASS_SCALES)
+            d.set_inv_inertia_scales(*SOFT_MASS_SCALES)
             self.drives.append(d)
         self.levers = [0.0] * len(pads)
         self.limits, self.last_levers = [None] * len(pads), [None] * len(pads)
