@@ -471,8 +471,9 @@ def test_soft_pads_hold_a_face_grasp(panda, params):
 def test_soft_pads_hold_a_long_box_off_its_centre_of_mass(robotiq, params):
     """The 2F-85's soft pads hold a long box (1 kg, 160 mm) 60 mm off its centre of mass at friction
     1.0, a third of their capacity (bench_analytic's limit surface): it must not turn in the hand.
-    With the drives moving the hand too it turned 0.06 rad (creeping 0.03 rad/s, the drives
-    unconverged within the step); moving the part alone, 0.005 (SOFT_MASS_SCALES)."""
+    Over the protocol it turned 0.06 rad while the friction drives also moved the hand (unconverged
+    within the step), 0.005 rad since they move the part alone (SOFT_MASS_SCALES; the decisions
+    page, 2026-12-25)."""
     p = dict(params, pad_model="soft", friction=1.0)
     o = simulate(box_model((0.04, 0.16, 0.05), mass=1.0), robotiq, face_grasp(robotiq, 0.04, offset=(0.0, 0.06, 0.0)),
                  0.04, p, protocol_for(p, robotiq))

@@ -360,20 +360,23 @@ def build_hand(scene: sapien.Scene, gripper: Gripper, world_from_gripper: np.nda
 
 #: soft pads' drives: damping along the face (N s/m) and about its normal (N m s/rad), against a
 #: relative velocity of 0. Numerical: large, so that a part the friction holds creeps slower than
-#: 1e-4 m/s and 1e-3 rad/s at the drives' limits (bench/studies/bench_anchors.py, pads soft);
-#: more damping holds a part in the hand no better (bench/studies/bench_held_boxes.py,
-#: --soft-damping; docs/decisions.md, 2026-12-25)
+#: 1e-4 m/s and 1e-3 rad/s at the drives' limits (bench/studies/bench_anchors.py, pads soft).
+#: While the drives also moved the hand, ten to a thousand times more held the hand's parts no
+#: better (bench/studies/bench_held_boxes.py, --soft-damping; docs/decisions.md, 2026-12-25)
 SOFT_DAMPING = (1e6, 1e3)
-#: the soft drives' inverse mass and inertia scales, (the hand's anchor, the part): the drive
-#: moves the part alone. Numerical, for the solve's convergence: with both bodies free (1, 1) the
-#: drives, solved in turn with the hand's linkage, its drives and the pads' contacts, do not
-#: converge within the step, and a part held well within its pads' capacity creeps (the 2F-85's
-#: long box, 1 kg at 60 mm: 0.033 rad/s; with (0, 1) 0.003; the box pads 0.0004). What it leaves
-#: out: the friction's reaction on the hand (at most mu N along each pad's face and mu N r_t about
-#: its normal). The hand's joints are held by position drives; on the Panda that reaction is
-#: across its fingers' travel, which it cannot open or close; on the 2F-85 it would load the
-#: linkage about its drivers, which only the pads' normal force now does (docs/decisions.md,
-#: 2026-12-25, "The soft drives move the part alone")
+#: the soft drives' inverse mass and inertia scales, (the hand's anchor, the part): 0 treats the
+#: anchor as of infinite mass, so the drive moves the part alone. A modelling approximation made
+#: for the solve: with both bodies free (1, 1) the drives, solved in turn with the hand's linkage,
+#: its drives and the pads' contacts, did not converge within the step, and a part held well
+#: within its pads' capacity crept (the 2F-85's long box, 1 kg held 60 mm off its centre of mass
+#: at friction 1.0: 0.033 rad/s; with (0, 1) 0.003, still about 7 times the box pads' 0.0004).
+#: What it leaves out: the friction's reaction on the hand, at most mu N along each pad's face
+#: and mu N r_t about its normal. On the Panda that reaction lies across its fingers' travel and
+#: would reach the palm's position drives (its virtual joints, 1e5 N/m: 0.1 mm under
+#: 10 N). On the 2F-85 part of it lies along the pads' arc: it would load the force-limited
+#: drivers and the coupling's tendon, and so change the grip under a pulling load; here only
+#: the normal force does. MuJoCo's soft pads keep the reaction (docs/decisions.md, 2026-12-25,
+#: "the friction drives move the part alone")
 SOFT_MASS_SCALES = (0.0, 1.0)
 
 
