@@ -385,10 +385,11 @@ class SoftFriction:
     anchor link to the part, at the centre of the pad's patch (:class:`~..pads.SoftPad`), x along
     the pad's normal: velocity drives (target 0) along the face limited to mu N and about the
     normal limited to mu N r_t, N the normal force the pad's box (``shapes``) carried on the last
-    step, acting on the part alone (:data:`SOFT_MASS_SCALES`). :meth:`update` sets them; call it before every step. ``turns``: each pad's drive frame
-    in its anchor's (x into the pad). Each axis is limited on its own (PhysX's D6 drives), so a
-    slide along the face's diagonal is resisted up to sqrt(2) mu N, and a slide and a twist
-    together are not held to one limit surface: known, not yet mended."""
+    step, acting on the part alone (:data:`SOFT_MASS_SCALES`). :meth:`update` sets them; call it
+    before every step. ``turns``: each pad's drive frame in its anchor's (x into the pad). Each
+    axis is limited on its own (PhysX's D6 drives), so a slide along the face's diagonal is
+    resisted up to sqrt(2) mu N, and a slide and a twist together are not held to one limit
+    surface: known, not yet mended."""
 
     def __init__(self, body, pads: list, shapes: list, anchors: list, turns: list, mu: float, dt: float):
         self.pads, self.body, self.shapes, self.anchors, self.turn = pads, body, shapes, anchors, turns
